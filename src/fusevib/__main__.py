@@ -1,0 +1,5 @@
+"""Allow ``python -m fusevib``."""
+
+from fusevib.cli import main
+
+raise SystemExit(main())

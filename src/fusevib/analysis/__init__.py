@@ -1,0 +1,1 @@
+"""Modal analysis and responses (modal superposition, state-space simulation, frequency response)."""

@@ -1,0 +1,175 @@
+"""Exact discretisation and time simulation of linear state-space models.
+
+For a continuous model ``x' = A x + B u`` sampled every ``dt`` the transition over one step
+is exact for the chosen inter-sample behaviour of the input:
+
+* zero-order hold (``Hold.ZOH``, input constant over each step)::
+
+    x[k+1] = Phi x[k] + Gamma0 u[k],   Phi = e^{A dt},   Gamma0 = int_0^dt e^{A s} ds B
+
+* first-order hold (``Hold.FOH``, input linear between samples, the "triangle hold")::
+
+    x[k+1] = Phi x[k] + (Gamma0 - Gamma1) u[k] + Gamma1 u[k+1],
+    Gamma1 = 1/dt int_0^dt e^{A (dt - s)} s ds B
+
+``Phi``, ``Gamma0`` and ``Gamma1`` are blocks of one matrix exponential
+``expm([[A, B, 0], [0, 0, I], [0, 0, 0]] dt)`` (Van Loan's method), so no quadrature is
+involved. A step load is reproduced exactly by ZOH; a smooth load (sine) with error
+``O(dt^2)`` by FOH.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.signals import TimeSignals
+from fusevib.core.statespace import StateSpaceModel
+from fusevib.core.validation import FloatArray, as_scalar, as_signal_array, as_vector
+
+
+class Hold(enum.Enum):
+    """How the input behaves between samples."""
+
+    ZOH = "zoh"
+    FOH = "foh"
+
+
+@dataclass(frozen=True, eq=False)
+class HoldMatrices:
+    """``Phi``, ``Gamma0``, ``Gamma1`` of one exact step of ``dt`` s (``Gamma1`` is zero for ZOH)."""
+
+    Phi: FloatArray
+    Gamma0: FloatArray
+    Gamma1: FloatArray
+    dt: float
+
+
+def hold_matrices(A: FloatArray, B: FloatArray, dt: float, hold: Hold) -> HoldMatrices:
+    """Exact one-step matrices of ``x' = A x + B u`` for a ZOH or FOH input (Van Loan's method)."""
+    n, m = B.shape
+    step = as_scalar(dt, "dt", positive=True, unit="s")
+    big = np.zeros((n + 2 * m, n + 2 * m))
+    big[:n, :n] = A
+    big[:n, n : n + m] = B
+    big[n : n + m, n + m :] = np.eye(m)
+    E = scipy.linalg.expm(big * step)
+    Phi = E[:n, :n]
+    Gamma0 = E[:n, n : n + m]
+    Gamma1 = E[:n, n + m :] / step if hold is Hold.FOH else np.zeros((n, m))
+    return HoldMatrices(Phi=Phi, Gamma0=Gamma0, Gamma1=Gamma1, dt=step)
+
+
+def discretize(model: StateSpaceModel, dt: float, hold: Hold = Hold.ZOH) -> StateSpaceModel:
+    """Exact discrete-time equivalent of a continuous model, sample time ``dt`` (s).
+
+    For FOH the result is in standard form with the shifted state ``xi = x - Gamma1 u``::
+
+        xi[k+1] = Phi xi[k] + (Gamma0 + (Phi - I) Gamma1) u[k],   y = C xi + (D + C Gamma1) u
+
+    (the same as ``scipy.signal.cont2discrete(..., method="foh")``). The innovation gain, if
+    any, is dropped: it belongs to a noise model identified in discrete time.
+    """
+    if model.is_discrete:
+        raise ValidationError(f"model: expected a continuous-time model, got dt = {model.dt} s")
+    hm = hold_matrices(model.A, model.B, dt, hold)
+    B = hm.Gamma0 + (hm.Phi - np.eye(model.n_states)) @ hm.Gamma1
+    D = model.D + model.C @ hm.Gamma1
+    return model.replace(A=hm.Phi, B=B, D=D, K=None, dt=hm.dt)
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """Outputs and states of a simulation.
+
+    Attributes
+    ----------
+    outputs : TimeSignals
+        ``y``, shape (n_samples, n_outputs), named after the model's outputs.
+    states : ndarray, shape (n_samples, n_states)
+        The (physical) state ``x`` at every sample.
+    """
+
+    outputs: TimeSignals
+    states: FloatArray
+
+
+def _propagate(Phi: FloatArray, drive: FloatArray, x0: FloatArray) -> FloatArray:
+    """States of ``x[k+1] = Phi x[k] + drive[k]``, shape (len(drive) + 1, n)."""
+    states = np.empty((drive.shape[0] + 1, x0.shape[0]))
+    states[0] = x0
+    x = x0.copy()
+    PhiT = np.ascontiguousarray(Phi.T)
+    for k in range(drive.shape[0]):
+        x = x @ PhiT + drive[k]
+        states[k + 1] = x
+    return states
+
+
+def simulate(
+    model: StateSpaceModel,
+    inputs: FloatArray | TimeSignals,
+    *,
+    dt: float | None = None,
+    hold: Hold = Hold.ZOH,
+    x0: FloatArray | None = None,
+) -> SimulationResult:
+    """Simulate ``model`` for the sampled ``inputs``.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Continuous (discretised exactly with ``hold``) or discrete (used as is).
+    inputs : array_like, shape (n_samples, n_inputs), or TimeSignals
+        Input samples, time first, at ``t = k dt``. With :class:`TimeSignals` the time vector
+        must be uniform and gives ``dt``.
+    dt : float, optional
+        Sample time (s). Required for a continuous model given a plain array; for a discrete
+        model it must equal ``model.dt`` when given.
+    hold : Hold, default ZOH
+        Inter-sample input behaviour for a continuous model.
+    x0 : array_like, shape (n_states,), optional
+        Initial state (rest by default).
+
+    Returns
+    -------
+    SimulationResult
+        Time starts at 0 (or at the first time of ``inputs`` when it is a TimeSignals).
+    """
+    t0 = 0.0
+    if isinstance(inputs, TimeSignals):
+        t0 = float(inputs.time[0])
+        signal_dt = inputs.dt
+        if dt is not None and not np.isclose(dt, signal_dt, rtol=1e-9):
+            raise ValidationError(f"dt: {dt} s differs from the inputs' sample time {signal_dt} s")
+        dt = signal_dt
+        u = as_signal_array(inputs.values, "inputs", n_channels=model.n_inputs)
+    else:
+        u = as_signal_array(inputs, "inputs", n_channels=model.n_inputs)
+    if u.shape[0] < 1:
+        raise ValidationError("inputs: expected at least one sample, got none")
+    x_init = np.zeros(model.n_states) if x0 is None else as_vector(x0, "x0", length=model.n_states)
+    if model.is_discrete:
+        assert model.dt is not None
+        if dt is not None and not np.isclose(dt, model.dt, rtol=1e-9):
+            raise ValidationError(f"dt: {dt} s differs from the discrete model's dt = {model.dt} s")
+        step = model.dt
+        drive = u[:-1] @ model.B.T
+        states = _propagate(model.A, drive, x_init)
+    else:
+        if dt is None:
+            raise ValidationError("dt: expected the sample time (s) to simulate a continuous model")
+        hm = hold_matrices(model.A, model.B, dt, hold)
+        step = hm.dt
+        drive = u[:-1] @ (hm.Gamma0 - hm.Gamma1).T + u[1:] @ hm.Gamma1.T
+        states = _propagate(hm.Phi, drive, x_init)
+    y = states @ model.C.T + u @ model.D.T
+    time = t0 + step * np.arange(u.shape[0])
+    outputs = TimeSignals(
+        time=time, values=y, names=model.output_names, units=model.output_units
+    )
+    return SimulationResult(outputs=outputs, states=states)

@@ -1,0 +1,345 @@
+"""The ``fusevib`` command line: parse, call the library, print.
+
+Every error a user can cause (bad option, unknown preset, NaN, unwritable output) ends in one
+line on stderr and exit code 2; an unexpected failure ends in one line and exit code 1. No
+traceback is shown (set ``FUSEVIB_DEBUG=1`` to see one).
+"""
+
+from __future__ import annotations
+
+import enum
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from fusevib.core.exceptions import FusevibError
+
+EXIT_USAGE = 2
+EXIT_FAILURE = 1
+
+app = typer.Typer(
+    name="fusevib",
+    help=(
+        "Predict a small aircraft's fuselage vibration from strain sensors on its wings.\n\n"
+        "Example: fusevib modal --preset thesis-3dof --json"
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+class LoadCase(str, enum.Enum):
+    """Load cases of the presets."""
+
+    step = "step"
+    sine = "sine"
+
+
+class SineReadingOption(str, enum.Enum):
+    """How to read the thesis's "10 Hz" sine."""
+
+    equations = "equations"
+    text = "text"
+
+
+class SimulationMethod(str, enum.Enum):
+    """How ``simulate`` computes the response."""
+
+    modal = "modal"
+    state_space = "state-space"
+
+
+class HoldOption(str, enum.Enum):
+    """Inter-sample input behaviour for state-space simulation."""
+
+    auto = "auto"
+    zoh = "zoh"
+    foh = "foh"
+
+
+class FrfQuantity(str, enum.Enum):
+    """Which FRF to write."""
+
+    receptance = "receptance"
+    mobility = "mobility"
+    accelerance = "accelerance"
+
+
+class FrfMethod(str, enum.Enum):
+    """How ``frf`` computes the FRF."""
+
+    modal = "modal"
+    full = "full"
+
+
+PresetOption = Annotated[
+    str, typer.Option("--preset", help="Built-in model: thesis-3dof.", show_default=True)
+]
+DampingOption = Annotated[
+    float,
+    typer.Option("--damping-ratio", help="Modal damping ratio on every mode (fraction of critical)."),
+]
+SineOption = Annotated[
+    SineReadingOption,
+    typer.Option(
+        "--sine-reading",
+        help="The thesis's sine: 'equations' = sin(10 t), 10 rad/s; 'text' = its '10 Hz'.",
+    ),
+]
+
+
+def _preset(name: str, damping_ratio: float, sine_reading: SineReadingOption) -> Any:
+    from fusevib.presets import SineReading, get_preset
+
+    return get_preset(
+        name, damping_ratio=damping_ratio, sine_reading=SineReading(sine_reading.value)
+    )
+
+
+def _console() -> Console:
+    return Console(stderr=False, highlight=False, soft_wrap=True)
+
+
+@app.command()
+def modal(
+    preset: PresetOption = "thesis-3dof",
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    damping_ratio: DampingOption = 0.05,
+) -> None:
+    """Natural frequencies, damping ratios and mass-normalised mode shapes.
+
+    Example: fusevib modal --preset thesis-3dof --json
+    """
+    from fusevib.analysis.modal import characteristic_polynomial, modal_analysis
+
+    chosen = _preset(preset, damping_ratio, SineReadingOption.equations)
+    result = modal_analysis(chosen.model)
+    payload = {
+        "preset": chosen.name,
+        "dof_labels": list(result.dof_labels),
+        "dof_units": list(chosen.model.dof_units),
+        "natural_frequencies_hz": result.natural_frequencies_hz.tolist(),
+        "natural_frequencies_rad_s": result.natural_frequencies_rad_s.tolist(),
+        "damped_frequencies_hz": result.damped_frequencies_hz.tolist(),
+        "damping_ratios": result.damping_ratios.tolist(),
+        "mode_shapes": result.mode_shapes.tolist(),
+        "mode_shape_normalisation": "mass (X^T M X = I), largest component positive",
+        "classically_damped": result.classically_damped,
+        "characteristic_polynomial": {
+            "variable": "lambda = omega^2 (rad^2/s^2)",
+            "coefficients_highest_first": characteristic_polynomial(chosen.model).tolist(),
+        },
+    }
+    if as_json:
+        typer.echo(json.dumps(payload, indent=2))
+        return
+    table = Table(title=f"Modes of {chosen.name}")
+    table.add_column("mode", justify="right")
+    table.add_column("f (Hz)", justify="right")
+    table.add_column("f_d (Hz)", justify="right")
+    table.add_column("zeta", justify="right")
+    for label in result.dof_labels:
+        table.add_column(f"shape {label}", justify="right")
+    for r in range(result.n_modes):
+        table.add_row(
+            str(r + 1),
+            f"{result.natural_frequencies_hz[r]:.4f}",
+            f"{result.damped_frequencies_hz[r]:.4f}",
+            f"{result.damping_ratios[r]:.4f}",
+            *(f"{v:+.4f}" for v in result.mode_shapes[:, r]),
+        )
+    _console().print(table)
+
+
+@app.command()
+def simulate(
+    out: Annotated[Path, typer.Option("--out", help="CSV file to write: time, then one column per DOF (m).")],
+    preset: PresetOption = "thesis-3dof",
+    load: Annotated[LoadCase, typer.Option("--load", help="Load case of the preset.")] = LoadCase.step,
+    duration: Annotated[float, typer.Option("--duration", help="Simulated time (s).")] = 5.0,
+    dt: Annotated[float, typer.Option("--dt", help="Sample time (s).")] = 0.0005,
+    method: Annotated[
+        SimulationMethod,
+        typer.Option(
+            "--method",
+            help="'modal' = exact closed-form modal superposition; 'state-space' = exact "
+            "discretisation of the state space.",
+        ),
+    ] = SimulationMethod.modal,
+    hold: Annotated[
+        HoldOption,
+        typer.Option("--hold", help="State-space input hold; 'auto' = zoh for step, foh for sine."),
+    ] = HoldOption.auto,
+    damping_ratio: DampingOption = 0.05,
+    sine_reading: SineOption = SineReadingOption.equations,
+) -> None:
+    """Time response from rest to a preset's load case, written as CSV.
+
+    The CSV has a header row, a `time` column (s) starting at 0, then one column per DOF in
+    `dof_labels` order (displacement, m).
+
+    Example: fusevib simulate --preset thesis-3dof --load step --duration 5 --dt 0.0005 --out step.csv
+    """
+    from fusevib.analysis.state_space import structural_state_space
+    from fusevib.analysis.superposition import closed_form_response
+    from fusevib.analysis.transient import Hold
+    from fusevib.analysis.transient import simulate as run_simulation
+    from fusevib.core.validation import as_scalar
+    from fusevib.io import check_writable, write_signals_csv
+
+    target = check_writable(out, "--out")
+    duration_s = as_scalar(duration, "--duration", positive=True, unit="s")
+    step = as_scalar(dt, "--dt", positive=True, unit="s")
+    if step > duration_s:
+        raise FusevibError(f"--dt: expected a sample time <= --duration ({duration_s} s), got {step} s")
+    n_samples = int(np.floor(duration_s / step + 1e-9)) + 1
+    if n_samples > 50_000_000:
+        raise FusevibError(f"--dt: {n_samples} samples is too many; choose a larger --dt")
+    chosen = _preset(preset, damping_ratio, sine_reading)
+    case = chosen.load(load.value)
+    time = step * np.arange(n_samples)
+    if method is SimulationMethod.modal:
+        response = closed_form_response(chosen.model, case, time)
+    else:
+        hold_used = {
+            HoldOption.zoh: Hold.ZOH,
+            HoldOption.foh: Hold.FOH,
+            HoldOption.auto: Hold.ZOH if load is LoadCase.step else Hold.FOH,
+        }[hold]
+        system = structural_state_space(chosen.model, chosen.input_dofs)
+        response = run_simulation(system, case.sample(time), dt=step, hold=hold_used).outputs
+    write_signals_csv(target, response)
+
+
+@app.command()
+def frf(
+    out: Annotated[Path, typer.Option("--out", help="CSV file to write.")],
+    preset: PresetOption = "thesis-3dof",
+    fmin: Annotated[float, typer.Option("--fmin", help="Lowest frequency (Hz).")] = 0.0,
+    fmax: Annotated[float, typer.Option("--fmax", help="Highest frequency (Hz).")] = 40.0,
+    n: Annotated[int, typer.Option("--n", help="Number of frequencies, evenly spaced.")] = 401,
+    quantity: Annotated[
+        FrfQuantity,
+        typer.Option("--quantity", help="receptance (m/N), mobility (m/s/N) or accelerance (m/s^2/N)."),
+    ] = FrfQuantity.receptance,
+    method: Annotated[
+        FrfMethod, typer.Option("--method", help="'modal' superposition or the 'full' matrices.")
+    ] = FrfMethod.modal,
+    damping_ratio: DampingOption = 0.05,
+) -> None:
+    """Frequency response of every DOF to a unit force at each loaded DOF, written as CSV.
+
+    Columns: frequency_hz, then for each output o and input i: `o/i_mag` (e.g. m/N for
+    receptance) and `o/i_phase_deg` (degrees, in (-180, 180]). Inputs are named F_<dof>.
+
+    Example: fusevib frf --preset thesis-3dof --fmin 0 --fmax 40 --n 401 --out frf.csv
+    """
+    from fusevib.analysis.frequency import frf_full, frf_modal
+    from fusevib.analysis.modal import modal_analysis
+    from fusevib.analysis.state_space import ResponseQuantity
+    from fusevib.core.validation import as_scalar
+    from fusevib.io import check_writable, write_columns_csv
+
+    target = check_writable(out, "--out")
+    low = as_scalar(fmin, "--fmin", nonnegative=True, unit="Hz")
+    high = as_scalar(fmax, "--fmax", positive=True, unit="Hz")
+    if high <= low:
+        raise FusevibError(f"--fmax: expected a frequency above --fmin ({low} Hz), got {high} Hz")
+    if not 2 <= n <= 1_000_000:
+        raise FusevibError(f"--n: expected between 2 and 1000000 frequencies, got {n}")
+    chosen = _preset(preset, damping_ratio, SineReadingOption.equations)
+    frequencies = np.linspace(low, high, n)
+    kind = {
+        FrfQuantity.receptance: ResponseQuantity.DISPLACEMENT,
+        FrfQuantity.mobility: ResponseQuantity.VELOCITY,
+        FrfQuantity.accelerance: ResponseQuantity.ACCELERATION,
+    }[quantity]
+    if method is FrfMethod.modal:
+        response = frf_modal(
+            modal_analysis(chosen.model), chosen.input_dofs, frequencies, quantity=kind,
+            dof_units=chosen.model.dof_units,
+        )
+    else:
+        response = frf_full(chosen.model, chosen.input_dofs, frequencies, quantity=kind)
+    header = ["frequency_hz"]
+    columns = [response.frequencies_hz]
+    for i, output in enumerate(response.output_names):
+        for j, source in enumerate(response.input_names):
+            header += [f"{output}/{source}_mag", f"{output}/{source}_phase_deg"]
+            columns += [response.magnitude[:, i, j], response.phase_deg[:, i, j]]
+    write_columns_csv(target, header, np.column_stack(columns))
+
+
+@app.command()
+def reproduce(
+    out: Annotated[Path, typer.Option("--out", help="Report directory.")] = Path("fusevib-report"),
+    quick: Annotated[bool, typer.Option("--quick", help="Shorter runs, for tests.")] = False,
+) -> None:
+    """Reproduce the thesis chain on the built-in models: figures and metrics.json.
+
+    Today this runs Chapter 2 (the 3-DOF lumped model). The report directory is written
+    complete or not at all.
+
+    Example: fusevib reproduce --out fusevib-report
+    """
+    from fusevib.report.reproduce import run_reproduce
+
+    err = Console(stderr=True, highlight=False)
+    result = run_reproduce(out, quick=quick, progress=lambda line: err.print(line))
+    err.print(f"report written to {result}")
+
+
+def _one_line(message: str) -> str:
+    return " ".join(str(message).split())
+
+
+def _is_usage_error(exc: BaseException) -> bool:
+    """A click-style command-line error (typer vendors click in recent releases)."""
+    return hasattr(exc, "format_message") and isinstance(getattr(exc, "exit_code", None), int)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``fusevib`` console script; returns the exit code."""
+    command = typer.main.get_command(app)
+    debug = os.environ.get("FUSEVIB_DEBUG") == "1"
+    try:
+        result = command.main(args=argv, prog_name="fusevib", standalone_mode=False)
+    except KeyboardInterrupt:
+        sys.stderr.write("fusevib: interrupted\n")
+        return 130
+    except FusevibError as exc:
+        if debug:
+            raise
+        sys.stderr.write(f"fusevib: error: {_one_line(str(exc))}\n")
+        return EXIT_USAGE
+    except OSError as exc:
+        if debug:
+            raise
+        sys.stderr.write(f"fusevib: error: {_one_line(str(exc))}\n")
+        return EXIT_FAILURE
+    except Exception as exc:
+        if _is_usage_error(exc):
+            ctx = getattr(exc, "ctx", None)
+            name = getattr(ctx, "info_name", None)
+            where = f"fusevib {name}" if name and name != "fusevib" else "fusevib"
+            message = _one_line(exc.format_message())  # type: ignore[attr-defined]
+            if message:  # empty after the help that ``no_args_is_help`` prints
+                sys.stderr.write(f"{where}: error: {message}\n")
+            return int(exc.exit_code)  # type: ignore[attr-defined]
+        if type(exc).__name__ == "Abort":
+            sys.stderr.write("fusevib: aborted\n")
+            return EXIT_FAILURE
+        if debug:
+            raise
+        sys.stderr.write(f"fusevib: failed: {type(exc).__name__}: {_one_line(str(exc))}\n")
+        return EXIT_FAILURE
+    return int(result or 0)

@@ -1,0 +1,66 @@
+"""Atomic file writes: a file is either complete or absent, never half-written.
+
+Content goes to a temporary file in the target's directory, is flushed to disk, then
+renamed over the target with :func:`os.replace` (atomic on POSIX and Windows). If anything
+fails, the temporary file is removed and the target is left as it was.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO
+
+from fusevib.core.exceptions import ValidationError
+
+
+def check_writable(path: str | os.PathLike[str], name: str = "out") -> Path:
+    """Check that ``path`` can be written (its directory exists, it is not a directory).
+
+    Raises
+    ------
+    ValidationError
+        Naming ``name`` and the reason, before any computation is spent.
+    """
+    target = Path(path)
+    parent = target.parent if str(target.parent) else Path(".")
+    if target.is_dir():
+        raise ValidationError(f"{name}: {str(target)!r} is a directory, expected a file path")
+    if not parent.is_dir():
+        raise ValidationError(f"{name}: directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise ValidationError(f"{name}: directory {str(parent)!r} is not writable")
+    return target
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO[str]] | Iterator[IO[bytes]]:
+    """Open a temporary file that replaces ``path`` when the ``with`` block succeeds."""
+    target = Path(path)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, mode, **({"newline": ""} if "b" not in mode else {})) as handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp_name, 0o644)
+        os.replace(tmp_name, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp_name)
+        raise
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    with atomic_open(path, "w") as handle:
+        handle.write(text)  # type: ignore[arg-type]
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically."""
+    with atomic_open(path, "wb") as handle:
+        handle.write(data)  # type: ignore[arg-type]
