@@ -1,0 +1,66 @@
+import numpy as np
+import pytest
+import scipy.signal
+
+from fusevib.analysis.transient import Hold, discretize, simulate
+from fusevib.core.exceptions import DimensionError, ValidationError
+from fusevib.core.signals import TimeSignals
+from fusevib.core.statespace import StateSpaceModel
+
+
+@pytest.fixture
+def system(rng):
+    A = np.array([[0.0, 1.0], [-400.0, -4.0]])
+    return StateSpaceModel(A=A, B=[[0.0, 0.0], [1.0, 0.5]], C=[[1.0, 0.0]], D=[[0.0, 0.1]])
+
+
+@pytest.mark.parametrize(("hold", "method"), [(Hold.ZOH, "zoh"), (Hold.FOH, "foh")])
+def test_discretize_matches_scipy(system, hold, method):
+    dt = 0.01
+    ours = discretize(system, dt, hold)
+    A, B, C, D, _ = scipy.signal.cont2discrete((system.A, system.B, system.C, system.D), dt, method=method)
+    np.testing.assert_allclose(ours.A, A, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(ours.B, B, rtol=1e-10, atol=1e-14)
+    np.testing.assert_allclose(ours.D, D, rtol=1e-10, atol=1e-14)
+    assert ours.dt == dt
+
+
+@pytest.mark.parametrize("hold", [Hold.ZOH, Hold.FOH])
+def test_continuous_simulation_equals_simulating_the_discretised_model(system, rng, hold):
+    # The FOH discrete model's state is xi = x - Gamma1 u, so it starts from rest like the
+    # physical state only when u[0] = 0.
+    dt = 0.005
+    u = rng.standard_normal((400, 2))
+    u[0] = 0.0
+    direct = simulate(system, u, dt=dt, hold=hold).outputs.values
+    A, B, C, D, _ = scipy.signal.cont2discrete((system.A, system.B, system.C, system.D), dt, method=hold.value)
+    _, y_ref, _ = scipy.signal.dlsim((A, B, C, D, dt), u)
+    np.testing.assert_allclose(direct, y_ref, rtol=1e-9, atol=1e-12)
+
+
+def test_discrete_model_and_initial_state(rng):
+    model = StateSpaceModel(A=[[0.9]], B=[[1.0]], C=[[2.0]], D=[[0.0]], dt=0.1)
+    result = simulate(model, np.zeros((4, 1)), x0=[1.0])
+    np.testing.assert_allclose(result.states[:, 0], 0.9 ** np.arange(4))
+    np.testing.assert_allclose(result.outputs.time, [0.0, 0.1, 0.2, 0.3])
+
+
+def test_time_signals_input_carries_dt(system, rng):
+    t = 0.002 * np.arange(50)
+    inputs = TimeSignals(time=t, values=rng.standard_normal((50, 2)))
+    result = simulate(system, inputs)
+    np.testing.assert_allclose(result.outputs.time, t)
+
+
+def test_errors(system):
+    with pytest.raises(ValidationError, match="dt: expected the sample time"):
+        simulate(system, np.zeros((3, 2)))
+    with pytest.raises(DimensionError, match="inputs: expected 2 channels"):
+        simulate(system, np.zeros((3, 3)), dt=0.1)
+    with pytest.raises(ValidationError, match="dt: expected a positive number"):
+        simulate(system, np.zeros((3, 2)), dt=-0.1)
+    discrete = discretize(system, 0.01)
+    with pytest.raises(ValidationError, match="differs from the discrete model's dt"):
+        simulate(discrete, np.zeros((3, 2)), dt=0.02)
+    with pytest.raises(ValidationError, match="expected a continuous-time model"):
+        discretize(discrete, 0.01)
