@@ -1,0 +1,47 @@
+import numpy as np
+import pytest
+
+from fusevib.core.exceptions import DimensionError, ValidationError
+from fusevib.core.signals import TimeSignals
+from fusevib.io import atomic_write_text, check_writable, write_columns_csv, write_signals_csv
+
+
+def test_atomic_write_leaves_old_file_on_failure(tmp_path):
+    target = tmp_path / "out.csv"
+    target.write_text("old")
+
+    with pytest.raises(DimensionError):
+        write_columns_csv(target, ["a", "b"], np.zeros((3, 3)))
+    assert target.read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.csv"]
+
+
+def test_atomic_write_cleans_temporary_on_error(tmp_path, monkeypatch):
+    import os
+
+    target = tmp_path / "x.txt"
+
+    def fail(*args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(OSError, match="disk full"):
+        atomic_write_text(target, "data")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_signals_csv_round_trips_exactly(tmp_path):
+    t = np.arange(4) * 0.1
+    values = np.column_stack([np.sin(t), np.pi * t])
+    write_signals_csv(tmp_path / "s.csv", TimeSignals(time=t, values=values, names=("a", "b")))
+    data = np.genfromtxt(tmp_path / "s.csv", delimiter=",", names=True)
+    assert data.dtype.names == ("time", "a", "b")
+    np.testing.assert_array_equal(data["b"], values[:, 1])
+
+
+def test_check_writable(tmp_path):
+    with pytest.raises(ValidationError, match="--out: directory .* does not exist"):
+        check_writable(tmp_path / "missing" / "f.csv", "--out")
+    with pytest.raises(ValidationError, match="is a directory"):
+        check_writable(tmp_path, "--out")
+    assert check_writable(tmp_path / "f.csv") == tmp_path / "f.csv"
