@@ -19,7 +19,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from fusevib.core.exceptions import FusevibError
+from fusevib.core.exceptions import FusevibError, StageError
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
@@ -316,6 +316,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("fusevib: interrupted\n")
         return 130
+    except StageError as exc:
+        if debug:
+            raise
+        sys.stderr.write(f"fusevib: failed: {_one_line(str(exc))}\n")
+        return EXIT_FAILURE
     except FusevibError as exc:
         if debug:
             raise

@@ -4,6 +4,7 @@ from fusevib.core.exceptions import (
     DimensionError,
     FusevibError,
     ModelError,
+    StageError,
     ValidationError,
 )
 from fusevib.core.signals import TimeSignals
@@ -14,6 +15,7 @@ __all__ = [
     "DimensionError",
     "FusevibError",
     "ModelError",
+    "StageError",
     "StateSpaceModel",
     "StructuralModel",
     "TimeSignals",

@@ -23,3 +23,7 @@ class ModelError(FusevibError, ValueError):
 
     Example: the closed-form modal superposition needs classical (proportional) damping.
     """
+
+
+class StageError(FusevibError, RuntimeError):
+    """A stage of a multi-stage run (``fusevib reproduce``) failed; the message names the stage."""

@@ -1,0 +1,1 @@
+"""Reports: figures, metrics and the ``fusevib reproduce`` run."""

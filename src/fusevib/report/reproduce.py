@@ -1,0 +1,115 @@
+"""``fusevib reproduce``: run the thesis chain and write the report directory atomically.
+
+The report is built in a temporary sibling directory and renamed into place only when every
+stage has succeeded, so ``DIR`` is either the complete new report or left as it was.
+A failing stage raises :class:`~fusevib.core.exceptions.StageError` naming the stage.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from fusevib import __version__
+from fusevib.core.exceptions import StageError, ValidationError
+from fusevib.io.atomic import atomic_write_text
+from fusevib.report import html
+from fusevib.report.chapter2 import ChapterResult, run_chapter2
+
+METRICS_SCHEMA = "fusevib.metrics/1"
+
+
+def _stage(name: str, run: Callable[[], ChapterResult]) -> ChapterResult:
+    try:
+        return run()
+    except Exception as exc:
+        raise StageError(f"stage {name!r} failed: {type(exc).__name__}: {exc}") from exc
+
+
+def _replace_directory(staging: Path, target: Path) -> None:
+    backup = None
+    if target.exists():
+        backup = target.with_name(f".{target.name}.old-{os.getpid()}")
+        os.replace(target, backup)
+    try:
+        os.replace(staging, target)
+    except BaseException:
+        if backup is not None:
+            os.replace(backup, target)
+        raise
+    if backup is not None:
+        shutil.rmtree(backup, ignore_errors=True)
+
+
+def run_reproduce(
+    out: str | os.PathLike[str],
+    *,
+    quick: bool = False,
+    progress: Callable[[str], None] = lambda _: None,
+) -> Path:
+    """Run every stage and write ``report.html``, ``metrics.json`` and ``figures/`` into ``out``.
+
+    Parameters
+    ----------
+    out : path
+        Report directory; created, or replaced as a whole.
+    quick : bool, default False
+        Coarser time and frequency grids (for tests).
+    progress : callable, optional
+        Called with one line per stage.
+
+    Returns
+    -------
+    pathlib.Path
+        The report directory.
+    """
+    target = Path(out)
+    if target.exists() and not target.is_dir():
+        raise ValidationError(f"--out: {str(target)!r} exists and is not a directory")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise ValidationError(f"--out: directory {str(parent)!r} does not exist")
+    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
+    staging.chmod(0o755)
+    try:
+        figures = staging / "figures"
+        figures.mkdir()
+        ch2 = _stage("chapter 2 (lumped model)", lambda: run_chapter2(figures, quick=quick, progress=progress))
+        progress("report: metrics.json and report.html")
+        metrics: dict[str, Any] = {
+            "schema": METRICS_SCHEMA,
+            "fusevib_version": __version__,
+            "quick": quick,
+            "chapters": {"ch2_lumped": ch2.metrics},
+            "thesis_comparison": ch2.comparison,
+            "thesis_errata": {"ch2_lumped": ch2.notes},
+        }
+        atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+        sections = [
+            ("Chapter 2: the 3-DOF lumped model",
+             "<p>Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
+             "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.</p>"
+             + "".join(html.figure_block(png, caption, name) for name, caption, png in ch2.figures)
+             + "<h3>Where the thesis is wrong, and what fusevib does</h3><ul class=\"notes\">"
+             + "".join(f"<li>{html.html.escape(note)}</li>" for note in ch2.notes) + "</ul>"
+             + "<h3>Thesis numbers reproduced</h3>" + html.comparison_table(ch2.comparison)),
+        ]
+        document = html.page(
+            "fusevib: reproducing 'Prediction of aircraft fuselage vibration'",
+            f"fusevib {__version__}{' (quick run)' if quick else ''}. R. Thomas, M.S. thesis, "
+            "University of North Dakota, 2015.",
+            sections,
+        )
+        atomic_write_text(staging / "report.html", document)
+        _replace_directory(staging, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            shutil.rmtree(staging)
+        raise
+    return target

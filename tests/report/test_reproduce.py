@@ -1,0 +1,77 @@
+"""`fusevib reproduce --quick`: every file, decodable images, deterministic metrics, clean failure."""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+import re
+
+import pytest
+from PIL import Image
+
+from fusevib.cli import main
+from fusevib.report import reproduce
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "fusevib-report"
+    assert main(["reproduce", "--quick", "--out", str(out)]) == 0
+    return out
+
+
+def test_every_file_is_there_and_readable(report):
+    assert (report / "report.html").is_file()
+    metrics = json.loads((report / "metrics.json").read_text())
+    assert metrics["schema"] == "fusevib.metrics/1"
+    rows = metrics["thesis_comparison"]
+    assert rows
+    for row in rows:
+        assert set(row) >= {"quantity", "thesis", "fusevib", "unit", "note"}
+    figures = sorted(p.name for p in (report / "figures").iterdir())
+    pngs = [name for name in figures if name.endswith(".png")]
+    assert pngs
+    for name in pngs:
+        with Image.open(report / "figures" / name) as image:
+            image.verify()
+        # the data behind every figure sits beside it
+        assert name.replace(".png", ".csv") in figures
+
+
+def test_html_is_self_contained_and_images_decode(report):
+    text = (report / "report.html").read_text()
+    assert not re.search(r'(src|href)="(?!data:)', text), "external resource in report.html"
+    images = re.findall(r'src="data:image/png;base64,([^"]+)"', text)
+    assert len(images) == len(list((report / "figures").glob("*.png")))
+    for data in images:
+        with Image.open(io.BytesIO(base64.b64decode(data))) as image:
+            image.verify()
+
+
+def test_metrics_are_byte_identical_between_runs(report, tmp_path):
+    again = tmp_path / "again"
+    assert main(["reproduce", "--quick", "--out", str(again)]) == 0
+    assert (again / "metrics.json").read_bytes() == (report / "metrics.json").read_bytes()
+
+
+def test_failing_stage_leaves_nothing_and_exits_1(tmp_path, monkeypatch, capsys):
+    def broken(*args, **kwargs):
+        raise ArithmeticError("boom")
+
+    monkeypatch.setattr(reproduce, "run_chapter2", broken)
+    out = tmp_path / "rep"
+    assert main(["reproduce", "--quick", "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err.strip() == "fusevib: failed: stage 'chapter 2 (lumped model)' failed: ArithmeticError: boom"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_existing_report_is_kept_when_a_rerun_fails(tmp_path, monkeypatch):
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "metrics.json").write_text("{}")
+    monkeypatch.setattr(reproduce, "run_chapter2", lambda *a, **k: 1 / 0)
+    assert main(["reproduce", "--quick", "--out", str(out)]) == 1
+    assert (out / "metrics.json").read_text() == "{}"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
