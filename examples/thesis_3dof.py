@@ -20,7 +20,9 @@ exact = closed_form_response(preset.model, load, t)
 system = structural_state_space(preset.model, preset.input_dofs)
 discrete = simulate(system, load.sample(t), dt=t[1] - t[0], hold=Hold.ZOH)
 gap = np.max(np.abs(exact.values - discrete.outputs.values))
-print(f"fuselage steady state: {exact.channel('x2')[-1] * 1e3:.5f} mm (closed form vs state space: {gap:.2e} m)")
+print(
+    f"fuselage steady state: {exact.channel('x2')[-1] * 1e3:.5f} mm (closed form vs state space: {gap:.2e} m)"
+)
 
 # Fuselage receptance at 0 Hz equals the static flexibility K^-1.
 frf = frf_modal(modal, preset.input_dofs, [0.0])

@@ -44,8 +44,20 @@ def test_modal_table(capsys):
 def test_simulate_csv(tmp_path, capsys, load):
     target = tmp_path / f"{load}.csv"
     code, _, err = run(
-        ["simulate", "--preset", "thesis-3dof", "--load", load, "--duration", "5", "--dt", "0.0005",
-         "--out", str(target)], capsys,
+        [
+            "simulate",
+            "--preset",
+            "thesis-3dof",
+            "--load",
+            load,
+            "--duration",
+            "5",
+            "--dt",
+            "0.0005",
+            "--out",
+            str(target),
+        ],
+        capsys,
     )
     assert code == 0, err
     data = np.genfromtxt(target, delimiter=",", names=True)
@@ -61,8 +73,22 @@ def test_simulate_methods_agree(tmp_path, capsys):
     paths = {}
     for method in ("modal", "state-space"):
         paths[method] = tmp_path / f"{method}.csv"
-        code, _, err = run(["simulate", "--load", "step", "--duration", "1", "--dt", "0.001",
-                            "--method", method, "--out", str(paths[method])], capsys)
+        code, _, err = run(
+            [
+                "simulate",
+                "--load",
+                "step",
+                "--duration",
+                "1",
+                "--dt",
+                "0.001",
+                "--method",
+                method,
+                "--out",
+                str(paths[method]),
+            ],
+            capsys,
+        )
         assert code == 0, err
     a = np.loadtxt(paths["modal"], delimiter=",", skiprows=1)
     b = np.loadtxt(paths["state-space"], delimiter=",", skiprows=1)
@@ -71,8 +97,22 @@ def test_simulate_methods_agree(tmp_path, capsys):
 
 def test_frf_csv(tmp_path, capsys):
     target = tmp_path / "frf.csv"
-    code, _, err = run(["frf", "--preset", "thesis-3dof", "--fmin", "0", "--fmax", "40", "--n", "401",
-                        "--out", str(target)], capsys)
+    code, _, err = run(
+        [
+            "frf",
+            "--preset",
+            "thesis-3dof",
+            "--fmin",
+            "0",
+            "--fmax",
+            "40",
+            "--n",
+            "401",
+            "--out",
+            str(target),
+        ],
+        capsys,
+    )
     assert code == 0, err
     data = np.genfromtxt(target, delimiter=",", names=True, deletechars="")
     assert len(data) == 401
@@ -91,19 +131,28 @@ def test_frf_csv(tmp_path, capsys):
     [
         (["modal", "--preset", "nope"], "unknown preset 'nope'"),
         (["simulate", "--load", "gust", "--out", "{tmp}/x.csv"], "'--load'"),
-        (["simulate", "--dt", "-0.001", "--out", "{tmp}/x.csv"], "--dt: expected a positive number"),
+        (
+            ["simulate", "--dt", "-0.001", "--out", "{tmp}/x.csv"],
+            "--dt: expected a positive number",
+        ),
         (["simulate", "--dt", "nan", "--out", "{tmp}/x.csv"], "--dt: expected a finite number"),
-        (["simulate", "--duration", "inf", "--out", "{tmp}/x.csv"], "--duration: expected a finite"),
+        (
+            ["simulate", "--duration", "inf", "--out", "{tmp}/x.csv"],
+            "--duration: expected a finite",
+        ),
         (["simulate", "--out", "{tmp}/no/such/dir/x.csv"], "--out: directory"),
         (["simulate", "--dt", "abc", "--out", "{tmp}/x.csv"], "--dt"),
-        (["frf", "--fmin", "10", "--fmax", "5", "--out", "{tmp}/x.csv"], "--fmax: expected a frequency above"),
+        (
+            ["frf", "--fmin", "10", "--fmax", "5", "--out", "{tmp}/x.csv"],
+            "--fmax: expected a frequency above",
+        ),
         (["frf", "--n", "1", "--out", "{tmp}/x.csv"], "--n: expected between 2"),
         (["nosuchcommand"], "No such command"),
     ],
 )
 def test_usage_errors_one_line_exit_2_no_file(tmp_path, capsys, args, message):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
-    code, out, err = run(args, capsys)
+    code, _out, err = run(args, capsys)
     assert code == 2
     assert message in err
     assert len(err.strip().splitlines()) == 1
@@ -121,7 +170,12 @@ def test_help_has_examples(capsys):
 def test_console_script_entry_point(tmp_path):
     completed = subprocess.run(
         [sys.executable, "-m", "fusevib", "modal", "--preset", "bad"],
-        capture_output=True, text=True, check=False,
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert completed.returncode == 2
-    assert completed.stderr.strip() == "fusevib: error: preset: unknown preset 'bad'; expected one of: thesis-3dof"
+    assert (
+        completed.stderr.strip()
+        == "fusevib: error: preset: unknown preset 'bad'; expected one of: thesis-3dof"
+    )

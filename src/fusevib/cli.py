@@ -37,28 +37,28 @@ app = typer.Typer(
 )
 
 
-class LoadCase(str, enum.Enum):
+class LoadCase(enum.StrEnum):
     """Load cases of the presets."""
 
     step = "step"
     sine = "sine"
 
 
-class SineReadingOption(str, enum.Enum):
+class SineReadingOption(enum.StrEnum):
     """How to read the thesis's "10 Hz" sine."""
 
     equations = "equations"
     text = "text"
 
 
-class SimulationMethod(str, enum.Enum):
+class SimulationMethod(enum.StrEnum):
     """How ``simulate`` computes the response."""
 
     modal = "modal"
     state_space = "state-space"
 
 
-class HoldOption(str, enum.Enum):
+class HoldOption(enum.StrEnum):
     """Inter-sample input behaviour for state-space simulation."""
 
     auto = "auto"
@@ -66,7 +66,7 @@ class HoldOption(str, enum.Enum):
     foh = "foh"
 
 
-class FrfQuantity(str, enum.Enum):
+class FrfQuantity(enum.StrEnum):
     """Which FRF to write."""
 
     receptance = "receptance"
@@ -74,7 +74,7 @@ class FrfQuantity(str, enum.Enum):
     accelerance = "accelerance"
 
 
-class FrfMethod(str, enum.Enum):
+class FrfMethod(enum.StrEnum):
     """How ``frf`` computes the FRF."""
 
     modal = "modal"
@@ -86,7 +86,9 @@ PresetOption = Annotated[
 ]
 DampingOption = Annotated[
     float,
-    typer.Option("--damping-ratio", help="Modal damping ratio on every mode (fraction of critical)."),
+    typer.Option(
+        "--damping-ratio", help="Modal damping ratio on every mode (fraction of critical)."
+    ),
 ]
 SineOption = Annotated[
     SineReadingOption,
@@ -162,9 +164,13 @@ def modal(
 
 @app.command()
 def simulate(
-    out: Annotated[Path, typer.Option("--out", help="CSV file to write: time, then one column per DOF (m).")],
+    out: Annotated[
+        Path, typer.Option("--out", help="CSV file to write: time, then one column per DOF (m).")
+    ],
     preset: PresetOption = "thesis-3dof",
-    load: Annotated[LoadCase, typer.Option("--load", help="Load case of the preset.")] = LoadCase.step,
+    load: Annotated[
+        LoadCase, typer.Option("--load", help="Load case of the preset.")
+    ] = LoadCase.step,
     duration: Annotated[float, typer.Option("--duration", help="Simulated time (s).")] = 5.0,
     dt: Annotated[float, typer.Option("--dt", help="Sample time (s).")] = 0.0005,
     method: Annotated[
@@ -200,7 +206,9 @@ def simulate(
     duration_s = as_scalar(duration, "--duration", positive=True, unit="s")
     step = as_scalar(dt, "--dt", positive=True, unit="s")
     if step > duration_s:
-        raise FusevibError(f"--dt: expected a sample time <= --duration ({duration_s} s), got {step} s")
+        raise FusevibError(
+            f"--dt: expected a sample time <= --duration ({duration_s} s), got {step} s"
+        )
     n_samples = int(np.floor(duration_s / step + 1e-9)) + 1
     if n_samples > 50_000_000:
         raise FusevibError(f"--dt: {n_samples} samples is too many; choose a larger --dt")
@@ -229,7 +237,9 @@ def frf(
     n: Annotated[int, typer.Option("--n", help="Number of frequencies, evenly spaced.")] = 401,
     quantity: Annotated[
         FrfQuantity,
-        typer.Option("--quantity", help="receptance (m/N), mobility (m/s/N) or accelerance (m/s^2/N)."),
+        typer.Option(
+            "--quantity", help="receptance (m/N), mobility (m/s/N) or accelerance (m/s^2/N)."
+        ),
     ] = FrfQuantity.receptance,
     method: Annotated[
         FrfMethod, typer.Option("--method", help="'modal' superposition or the 'full' matrices.")
@@ -265,7 +275,10 @@ def frf(
     }[quantity]
     if method is FrfMethod.modal:
         response = frf_modal(
-            modal_analysis(chosen.model), chosen.input_dofs, frequencies, quantity=kind,
+            modal_analysis(chosen.model),
+            chosen.input_dofs,
+            frequencies,
+            quantity=kind,
             dof_units=chosen.model.dof_units,
         )
     else:

@@ -46,17 +46,24 @@ def test_single_dof_receptance_and_mobility_peaks():
     # Textbook: receptance peaks at wn sqrt(1 - 2 zeta^2); mobility peaks at wn exactly.
     m, k, zeta = 1.0, (2 * np.pi * 10.0) ** 2, 0.05
     wn = np.sqrt(k / m)
-    model = lumped_model(masses={"a": m}, springs=[Spring("a", GROUND, k)],
-                         dashpots=[Dashpot("a", GROUND, 2 * zeta * wn * m)])
+    model = lumped_model(
+        masses={"a": m},
+        springs=[Spring("a", GROUND, k)],
+        dashpots=[Dashpot("a", GROUND, 2 * zeta * wn * m)],
+    )
 
     def peak(quantity):
         res = scipy.optimize.minimize_scalar(
             lambda f: -np.abs(frf_full(model, ["a"], [f], quantity=quantity).H[0, 0, 0]),
-            bounds=(8.0, 12.0), method="bounded", options={"xatol": 1e-10},
+            bounds=(8.0, 12.0),
+            method="bounded",
+            options={"xatol": 1e-10},
         )
         return res.x
 
-    assert peak(ResponseQuantity.DISPLACEMENT) == pytest.approx(10.0 * np.sqrt(1 - 2 * zeta**2), rel=1e-7)
+    assert peak(ResponseQuantity.DISPLACEMENT) == pytest.approx(
+        10.0 * np.sqrt(1 - 2 * zeta**2), rel=1e-7
+    )
     assert peak(ResponseQuantity.VELOCITY) == pytest.approx(10.0, rel=1e-7)
     acc = frf_full(model, ["a"], [1e3], quantity=ResponseQuantity.ACCELERATION)
     assert abs(acc.H[0, 0, 0]) == pytest.approx(1 / m, rel=1e-3)  # mass line at high frequency

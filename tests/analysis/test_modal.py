@@ -14,7 +14,9 @@ def test_frequencies_match_closed_form(preset):
     np.testing.assert_allclose(
         modal.natural_frequencies_rad_s**2, symmetric_3dof_eigenvalues(), rtol=1e-12
     )
-    np.testing.assert_allclose(modal.natural_frequencies_hz, modal.natural_frequencies_rad_s / (2 * np.pi))
+    np.testing.assert_allclose(
+        modal.natural_frequencies_hz, modal.natural_frequencies_rad_s / (2 * np.pi)
+    )
 
 
 def test_frequencies_are_roots_of_independently_built_polynomial(preset):
@@ -65,7 +67,9 @@ def test_modal_damping_ratios_and_damped_frequencies(preset):
 def test_non_classical_damping_from_complex_poles():
     # One DOF with a dashpot: zeta = c / (2 sqrt(k m)) exactly.
     k, m, c = 400.0, 4.0, 8.0
-    one = lumped_model(masses={"a": m}, springs=[Spring("a", GROUND, k)], dashpots=[Dashpot("a", GROUND, c)])
+    one = lumped_model(
+        masses={"a": m}, springs=[Spring("a", GROUND, k)], dashpots=[Dashpot("a", GROUND, c)]
+    )
     modal = modal_analysis(one)
     assert modal.damping_ratios[0] == pytest.approx(c / (2 * np.sqrt(k * m)), rel=1e-12)
     # A dashpot on one mass of a two-mass chain is not proportional damping.
@@ -94,7 +98,9 @@ def test_free_free_chain_has_a_rigid_mode_and_sparse_path_agrees():
 
 
 def test_overdamped_mode_is_reported():
-    heavy = lumped_model(masses={"a": 1.0}, springs=[Spring("a", GROUND, 1.0)], dashpots=[Dashpot("a", GROUND, 5.0)])
+    heavy = lumped_model(
+        masses={"a": 1.0}, springs=[Spring("a", GROUND, 1.0)], dashpots=[Dashpot("a", GROUND, 5.0)]
+    )
     with pytest.raises(ModelError, match="mode 1 is critically or over-damped"):
         modal_analysis(heavy)
     non_classical = lumped_model(

@@ -11,7 +11,10 @@ def test_poles_are_the_damped_modes(preset):
     system = structural_state_space(preset.model, preset.input_dofs)
     poles = system.poles()
     upper = np.sort_complex(poles[poles.imag > 0])
-    expected = -modal.damping_ratios * modal.natural_frequencies_rad_s + 1j * modal.damped_frequencies_rad_s
+    expected = (
+        -modal.damping_ratios * modal.natural_frequencies_rad_s
+        + 1j * modal.damped_frequencies_rad_s
+    )
     np.testing.assert_allclose(upper, np.sort_complex(expected), rtol=1e-10)
 
 

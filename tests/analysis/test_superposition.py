@@ -52,7 +52,7 @@ def test_foh_error_on_a_sine_is_second_order(preset):
     system = structural_state_space(preset.model, preset.input_dofs)
     errors = []
     for dt in (0.002, 0.001):
-        t = dt * np.arange(int(round(5 / dt)) + 1)
+        t = dt * np.arange(round(5 / dt) + 1)
         closed = closed_form_response(preset.model, load, t).values
         simulated = simulate(system, load.sample(t), dt=dt, hold=Hold.FOH).outputs.values
         errors.append(_relative_error(simulated, closed))
@@ -65,7 +65,9 @@ def test_single_dof_sine_against_textbook_solution():
     m, k, zeta, F, W = 3.0, 1200.0, 0.02, 2.0, 13.0
     wn = np.sqrt(k / m)
     c = 2 * zeta * wn * m
-    model = lumped_model(masses={"a": m}, springs=[Spring("a", GROUND, k)], dashpots=[Dashpot("a", GROUND, c)])
+    model = lumped_model(
+        masses={"a": m}, springs=[Spring("a", GROUND, k)], dashpots=[Dashpot("a", GROUND, c)]
+    )
     t = np.linspace(0.0, 3.0, 3001)
     x = closed_form_response(model, SineLoad(PointLoads(("a",), np.array([F])), W), t).channel("a")
     r = W / wn
@@ -75,7 +77,9 @@ def test_single_dof_sine_against_textbook_solution():
     # Homogeneous part fitted to x(0) = 0, x'(0) = 0.
     A = X * np.sin(phi)
     B = (zeta * wn * A - X * W * np.cos(phi)) / wd
-    exact = X * np.sin(W * t - phi) + np.exp(-zeta * wn * t) * (A * np.cos(wd * t) + B * np.sin(wd * t))
+    exact = X * np.sin(W * t - phi) + np.exp(-zeta * wn * t) * (
+        A * np.cos(wd * t) + B * np.sin(wd * t)
+    )
     np.testing.assert_allclose(x, exact, atol=1e-15, rtol=1e-10)
 
 
@@ -83,7 +87,9 @@ def test_undamped_resonance_limit():
     k, m = 100.0, 1.0
     model = lumped_model(masses={"a": m}, springs=[Spring("a", GROUND, k)])
     t = np.linspace(0.0, 2.0, 201)
-    x = closed_form_response(model, SineLoad(PointLoads(("a",), np.array([1.0])), 10.0), t).channel("a")
+    x = closed_form_response(model, SineLoad(PointLoads(("a",), np.array([1.0])), 10.0), t).channel(
+        "a"
+    )
     w = 10.0
     np.testing.assert_allclose(x, (np.sin(w * t) - w * t * np.cos(w * t)) / (2 * w**2), atol=1e-15)
 
@@ -91,8 +97,11 @@ def test_undamped_resonance_limit():
 def test_initial_conditions_free_decay():
     k, m, zeta = 400.0, 1.0, 0.1
     wn = np.sqrt(k / m)
-    model = lumped_model(masses={"a": m}, springs=[Spring("a", GROUND, k)],
-                         dashpots=[Dashpot("a", GROUND, 2 * zeta * wn * m)])
+    model = lumped_model(
+        masses={"a": m},
+        springs=[Spring("a", GROUND, k)],
+        dashpots=[Dashpot("a", GROUND, 2 * zeta * wn * m)],
+    )
     t = np.linspace(0, 1, 101)
     zero = StepLoad(PointLoads(("a",), np.array([0.0])))
     x = closed_form_response(model, zero, t, initial_displacement=[0.01]).channel("a")
@@ -104,7 +113,9 @@ def test_initial_conditions_free_decay():
 def test_rigid_body_mode_integrates_twice():
     model = lumped_model(masses={"a": 2.0, "b": 2.0}, springs=[Spring("a", "b", 50.0)])
     t = np.linspace(0, 1, 11)
-    response = closed_form_response(model, StepLoad(PointLoads(("a", "b"), np.array([1.0, 1.0]))), t)
+    response = closed_form_response(
+        model, StepLoad(PointLoads(("a", "b"), np.array([1.0, 1.0]))), t
+    )
     # Equal forces on both masses only accelerate the pair: x = F t^2 / (2 m).
     np.testing.assert_allclose(response.values, np.column_stack([t**2 / 4, t**2 / 4]), atol=1e-15)
 

@@ -18,7 +18,9 @@ def system(rng):
 def test_discretize_matches_scipy(system, hold, method):
     dt = 0.01
     ours = discretize(system, dt, hold)
-    A, B, C, D, _ = scipy.signal.cont2discrete((system.A, system.B, system.C, system.D), dt, method=method)
+    A, B, _C, D, _ = scipy.signal.cont2discrete(
+        (system.A, system.B, system.C, system.D), dt, method=method
+    )
     np.testing.assert_allclose(ours.A, A, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(ours.B, B, rtol=1e-10, atol=1e-14)
     np.testing.assert_allclose(ours.D, D, rtol=1e-10, atol=1e-14)
@@ -33,7 +35,9 @@ def test_continuous_simulation_equals_simulating_the_discretised_model(system, r
     u = rng.standard_normal((400, 2))
     u[0] = 0.0
     direct = simulate(system, u, dt=dt, hold=hold).outputs.values
-    A, B, C, D, _ = scipy.signal.cont2discrete((system.A, system.B, system.C, system.D), dt, method=hold.value)
+    A, B, C, D, _ = scipy.signal.cont2discrete(
+        (system.A, system.B, system.C, system.D), dt, method=hold.value
+    )
     _, y_ref, _ = scipy.signal.dlsim((A, B, C, D, dt), u)
     np.testing.assert_allclose(direct, y_ref, rtol=1e-9, atol=1e-12)
 

@@ -14,7 +14,10 @@ def model(rng):
         B=rng.standard_normal((3, 2)),
         C=rng.standard_normal((1, 3)),
         D=np.zeros((1, 2)),
-        input_names=("F1", "F2"), output_names=("z",), input_units=("N", "N"), output_units=("m",),
+        input_names=("F1", "F2"),
+        output_names=("z",),
+        input_units=("N", "N"),
+        output_units=("m",),
     )
 
 
@@ -52,6 +55,8 @@ def test_scipy_round_trip(model):
     tf = scipy.signal.TransferFunction([1.0], [1.0, 2.0, 5.0], dt=0.1)
     from_tf = StateSpaceModel.from_scipy(tf)
     assert from_tf.dt == 0.1
-    np.testing.assert_allclose(np.sort_complex(from_tf.poles()), np.sort_complex(np.roots([1, 2, 5])))
-    with pytest.raises(ValidationError, match="expected a scipy.signal lti"):
+    np.testing.assert_allclose(
+        np.sort_complex(from_tf.poles()), np.sort_complex(np.roots([1, 2, 5]))
+    )
+    with pytest.raises(ValidationError, match=r"expected a scipy\.signal lti"):
         StateSpaceModel.from_scipy("nope")

@@ -52,7 +52,7 @@ def test_as_vector_and_scalar():
     assert as_vector(2.0, "x").shape == (1,)
     with pytest.raises(DimensionError, match="x: expected length 3, got length 2"):
         as_vector([1, 2], "x", length=3)
-    with pytest.raises(ValidationError, match="dt: expected a positive number, got -1.0 s"):
+    with pytest.raises(ValidationError, match=r"dt: expected a positive number, got -1\.0 s"):
         as_scalar(-1, "dt", positive=True, unit="s")
     with pytest.raises(ValidationError, match="dt: expected a finite number, got nan"):
         as_scalar(float("nan"), "dt")

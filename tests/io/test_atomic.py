@@ -40,7 +40,7 @@ def test_signals_csv_round_trips_exactly(tmp_path):
 
 
 def test_check_writable(tmp_path):
-    with pytest.raises(ValidationError, match="--out: directory .* does not exist"):
+    with pytest.raises(ValidationError, match=r"--out: directory .* does not exist"):
         check_writable(tmp_path / "missing" / "f.csv", "--out")
     with pytest.raises(ValidationError, match="is a directory"):
         check_writable(tmp_path, "--out")

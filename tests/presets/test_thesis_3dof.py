@@ -11,12 +11,20 @@ from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.superposition import closed_form_response
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.structural import StructuralModel
-from fusevib.presets import PRESET_NAMES, SineReading, get_preset, thesis_3dof, thesis_eq_2_26_state_space
+from fusevib.presets import (
+    PRESET_NAMES,
+    SineReading,
+    get_preset,
+    thesis_3dof,
+    thesis_eq_2_26_state_space,
+)
 
 
 def test_registry():
     assert "thesis-3dof" in PRESET_NAMES
-    with pytest.raises(ValidationError, match="unknown preset 'nope'; expected one of: thesis-3dof"):
+    with pytest.raises(
+        ValidationError, match="unknown preset 'nope'; expected one of: thesis-3dof"
+    ):
         get_preset("nope")
     with pytest.raises(ValidationError, match="unknown load case 'gust'"):
         thesis_3dof().load("gust")

@@ -63,7 +63,10 @@ def test_failing_stage_leaves_nothing_and_exits_1(tmp_path, monkeypatch, capsys)
     out = tmp_path / "rep"
     assert main(["reproduce", "--quick", "--out", str(out)]) == 1
     err = capsys.readouterr().err
-    assert err.strip() == "fusevib: failed: stage 'chapter 2 (lumped model)' failed: ArithmeticError: boom"
+    assert (
+        err.strip()
+        == "fusevib: failed: stage 'chapter 2 (lumped model)' failed: ArithmeticError: boom"
+    )
     assert list(tmp_path.iterdir()) == []
 
 

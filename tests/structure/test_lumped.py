@@ -11,8 +11,12 @@ def test_thesis_matrices_eq_2_2():
     k, s = BEAM_N_PER_M, SPRING_N_PER_M
     model = lumped_model(
         masses={"x1": 2.0, "x2": 10.0, "x3": 2.0},
-        springs=[Spring("x1", GROUND, s), Spring("x1", "x2", k), Spring("x3", "x2", k),
-                 Spring(GROUND, "x3", s)],
+        springs=[
+            Spring("x1", GROUND, s),
+            Spring("x1", "x2", k),
+            Spring("x3", "x2", k),
+            Spring(GROUND, "x3", s),
+        ],
     )
     np.testing.assert_array_equal(model.M, np.diag([2.0, 10.0, 2.0]))
     np.testing.assert_array_equal(
@@ -40,8 +44,10 @@ def test_errors():
         Spring("x1", GROUND, -5.0)
     with pytest.raises(ValidationError, match="either dashpots or a damping model"):
         lumped_model(
-            masses={"x1": 1.0}, springs=[Spring("x1", GROUND, 1.0)],
-            dashpots=[Dashpot("x1", GROUND, 1.0)], damping=ModalDamping(0.05),
+            masses={"x1": 1.0},
+            springs=[Spring("x1", GROUND, 1.0)],
+            dashpots=[Dashpot("x1", GROUND, 1.0)],
+            damping=ModalDamping(0.05),
         )
     with pytest.raises(ValidationError, match="reserved"):
         lumped_model(masses={GROUND: 1.0}, springs=[])

@@ -27,7 +27,14 @@ from fusevib.analysis.state_space import ResponseQuantity, input_matrix
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.structural import StructuralModel, dense
-from fusevib.core.validation import ComplexArray, FloatArray, as_vector, index_of, readonly
+from fusevib.core.validation import (
+    ArrayInput,
+    ComplexArray,
+    FloatArray,
+    as_vector,
+    index_of,
+    readonly,
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +54,7 @@ class FrequencyResponse:
         ``output_units[i] / input_units[j]``.
     """
 
-    frequencies_hz: FloatArray
+    frequencies_hz: ArrayInput
     H: ComplexArray
     output_names: tuple[str, ...]
     input_names: tuple[str, ...]
@@ -71,7 +78,7 @@ class FrequencyResponse:
         return self.H[:, i, j]
 
 
-def _frequency_grid(frequencies_hz: FloatArray) -> FloatArray:
+def _frequency_grid(frequencies_hz: ArrayInput) -> FloatArray:
     f = as_vector(frequencies_hz, "frequencies_hz")
     if np.any(f < 0.0):
         raise ValidationError(f"frequencies_hz: expected frequencies >= 0 Hz, got {f.min()}")
@@ -106,7 +113,7 @@ def _structural_channels(
 def frf_full(
     model: StructuralModel,
     input_dofs: Sequence[str],
-    frequencies_hz: FloatArray,
+    frequencies_hz: ArrayInput,
     *,
     output_dofs: Sequence[str] | None = None,
     quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
@@ -145,8 +152,11 @@ def frf_full(
             ) from None
     H *= _derivative_factor(omega, quantity)[:, None, None]
     return FrequencyResponse(
-        frequencies_hz=readonly(f), H=readonly(H), output_names=names,
-        input_names=tuple(f"F_{d}" for d in input_dofs), output_units=units,
+        frequencies_hz=readonly(f),
+        H=readonly(H),
+        output_names=names,
+        input_names=tuple(f"F_{d}" for d in input_dofs),
+        output_units=units,
         input_units=("N",) * S.shape[1],
     )
 
@@ -154,7 +164,7 @@ def frf_full(
 def frf_modal(
     modal: ModalResult,
     input_dofs: Sequence[str],
-    frequencies_hz: FloatArray,
+    frequencies_hz: ArrayInput,
     *,
     output_dofs: Sequence[str] | None = None,
     quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
@@ -196,13 +206,16 @@ def frf_modal(
     H = np.einsum("ir,fr,jr->fij", X[rows], 1.0 / denominator, X[cols])
     H *= _derivative_factor(omega, quantity)[:, None, None]
     return FrequencyResponse(
-        frequencies_hz=readonly(f), H=readonly(H), output_names=names,
-        input_names=tuple(f"F_{d}" for d in input_dofs), output_units=units,
+        frequencies_hz=readonly(f),
+        H=readonly(H),
+        output_names=names,
+        input_names=tuple(f"F_{d}" for d in input_dofs),
+        output_units=units,
         input_units=("N",) * len(cols),
     )
 
 
-def frf_state_space(model: StateSpaceModel, frequencies_hz: FloatArray) -> FrequencyResponse:
+def frf_state_space(model: StateSpaceModel, frequencies_hz: ArrayInput) -> FrequencyResponse:
     """FRF ``C (s I - A)^-1 B + D`` of a state-space model at ``s = i omega``.
 
     For a discrete model, ``s I`` becomes ``z I`` with ``z = exp(i omega dt)``; frequencies
@@ -228,7 +241,10 @@ def frf_state_space(model: StateSpaceModel, frequencies_hz: FloatArray) -> Frequ
         except np.linalg.LinAlgError:
             raise ModelError(f"model: a pole lies on the frequency axis at {f[k]} Hz") from None
     return FrequencyResponse(
-        frequencies_hz=readonly(f), H=readonly(H), output_names=model.output_names,
-        input_names=model.input_names, output_units=model.output_units,
+        frequencies_hz=readonly(f),
+        H=readonly(H),
+        output_names=model.output_names,
+        input_names=model.input_names,
+        output_units=model.output_units,
         input_units=model.input_units,
     )

@@ -49,7 +49,9 @@ class ResponseQuantity(enum.Enum):
 def input_matrix(model: StructuralModel, input_dofs: Sequence[str]) -> np.ndarray:
     """Force placement matrix ``S``, shape (n_dof, n_inputs): ``S[i, j] = 1`` if input j acts on DOF i."""
     if isinstance(input_dofs, str) or not input_dofs:
-        raise ValidationError(f"input_dofs: expected a non-empty sequence of DOF names, got {input_dofs!r}")
+        raise ValidationError(
+            f"input_dofs: expected a non-empty sequence of DOF names, got {input_dofs!r}"
+        )
     S = np.zeros((model.n_dof, len(input_dofs)))
     for j, dof in enumerate(input_dofs):
         S[index_of(model.dof_labels, dof, "input_dofs"), j] = 1.0
@@ -106,7 +108,8 @@ def structural_state_space(
         D=D,
         input_names=tuple(f"F_{dof}" for dof in input_dofs),
         output_names=tuple(quantity.channel_name(dof) for dof in out),
-        state_names=tuple(f"q_{d}" for d in model.dof_labels) + tuple(f"v_{d}" for d in model.dof_labels),
+        state_names=tuple(f"q_{d}" for d in model.dof_labels)
+        + tuple(f"v_{d}" for d in model.dof_labels),
         input_units=("N",) * S.shape[1],
         output_units=tuple(quantity.unit(model.dof_units[i]) for i in rows),
     )

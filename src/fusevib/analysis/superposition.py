@@ -32,7 +32,7 @@ from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.core.structural import StructuralModel, dense
-from fusevib.core.validation import FloatArray, as_vector
+from fusevib.core.validation import ArrayInput, FloatArray, as_vector
 from fusevib.loads.deterministic import DeterministicLoad, SineLoad, StepLoad
 
 #: Relative distance to exact undamped resonance below which the resonant limit is used.
@@ -45,7 +45,9 @@ def _free_response(
     if omega == 0.0:
         return eta0 + v0 * t
     decay = np.exp(-sigma * t)
-    return decay * (eta0 * np.cos(omega_d * t) + (v0 + sigma * eta0) / omega_d * np.sin(omega_d * t))
+    return decay * (
+        eta0 * np.cos(omega_d * t) + (v0 + sigma * eta0) / omega_d * np.sin(omega_d * t)
+    )
 
 
 def _step_mode(t: FloatArray, Q: float, omega: float, sigma: float, omega_d: float) -> FloatArray:
@@ -65,7 +67,9 @@ def _sine_mode(
     if denominator <= (RESONANCE_RTOL * omega**2) ** 2:
         # Undamped, exactly at resonance: the amplitude grows linearly.
         return Q / (2.0 * omega**2) * (np.sin(omega * t) - omega * t * np.cos(omega * t))
-    steady = Q / denominator * (detuning * np.sin(Omega * t) - two_zeta_omega_Omega * np.cos(Omega * t))
+    steady = (
+        Q / denominator * (detuning * np.sin(Omega * t) - two_zeta_omega_Omega * np.cos(Omega * t))
+    )
     eta_p0 = -Q * two_zeta_omega_Omega / denominator
     v_p0 = Q * detuning * Omega / denominator
     return steady + _free_response(t, omega, sigma, omega_d, -eta_p0, -v_p0)
@@ -74,10 +78,10 @@ def _sine_mode(
 def modal_coordinates(
     modal: ModalResult,
     load: DeterministicLoad,
-    time: FloatArray,
+    time: ArrayInput,
     *,
-    eta0: FloatArray | None = None,
-    v0: FloatArray | None = None,
+    eta0: ArrayInput | None = None,
+    v0: ArrayInput | None = None,
 ) -> FloatArray:
     """Closed-form modal coordinates ``eta(t)``, shape (n_samples, n_modes).
 
@@ -101,8 +105,8 @@ def modal_coordinates(
     if np.any(t < 0.0):
         raise ValidationError(f"time: expected t >= 0 s, got min(time) = {t.min()}")
     n_modes = modal.n_modes
-    eta0 = np.zeros(n_modes) if eta0 is None else as_vector(eta0, "eta0", length=n_modes)
-    v0 = np.zeros(n_modes) if v0 is None else as_vector(v0, "v0", length=n_modes)
+    eta_init = np.zeros(n_modes) if eta0 is None else as_vector(eta0, "eta0", length=n_modes)
+    v_init = np.zeros(n_modes) if v0 is None else as_vector(v0, "v0", length=n_modes)
     Q = modal.mode_shapes.T @ load.forces.force_vector(modal.dof_labels)
     eta = np.empty((t.shape[0], n_modes))
     for r in range(n_modes):
@@ -122,17 +126,19 @@ def modal_coordinates(
             raise ValidationError(
                 f"load: expected a StepLoad or SineLoad, got {type(load).__name__}"
             )
-        eta[:, r] = forced + _free_response(t, omega, sigma, omega_d, float(eta0[r]), float(v0[r]))
+        eta[:, r] = forced + _free_response(
+            t, omega, sigma, omega_d, float(eta_init[r]), float(v_init[r])
+        )
     return eta
 
 
 def closed_form_response(
     model: StructuralModel,
     load: DeterministicLoad,
-    time: FloatArray,
+    time: ArrayInput,
     *,
-    initial_displacement: FloatArray | None = None,
-    initial_velocity: FloatArray | None = None,
+    initial_displacement: ArrayInput | None = None,
+    initial_velocity: ArrayInput | None = None,
 ) -> TimeSignals:
     """Displacements ``q(t) = X eta(t)`` by exact modal superposition.
 
@@ -156,16 +162,20 @@ def closed_form_response(
     X = modal.mode_shapes
     MX = dense(model.M) @ X
     n = model.n_dof
-    q0 = np.zeros(n) if initial_displacement is None else as_vector(
-        initial_displacement, "initial_displacement", length=n
+    q0 = (
+        np.zeros(n)
+        if initial_displacement is None
+        else as_vector(initial_displacement, "initial_displacement", length=n)
     )
-    qd0 = np.zeros(n) if initial_velocity is None else as_vector(
-        initial_velocity, "initial_velocity", length=n
+    qd0 = (
+        np.zeros(n)
+        if initial_velocity is None
+        else as_vector(initial_velocity, "initial_velocity", length=n)
     )
     # eta = X^T M q, the inverse of q = X eta for mass-normalised modes.
     eta = modal_coordinates(modal, load, time, eta0=MX.T @ q0, v0=MX.T @ qd0)
     return TimeSignals(
-        time=np.asarray(time, dtype=float),
+        time=as_vector(time, "time"),
         values=eta @ X.T,
         names=model.dof_labels,
         units=model.dof_units,

@@ -29,7 +29,7 @@ import scipy.linalg
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import FloatArray, as_scalar, as_signal_array, as_vector
+from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
 
 
 class Hold(enum.Enum):
@@ -112,11 +112,11 @@ def _propagate(Phi: FloatArray, drive: FloatArray, x0: FloatArray) -> FloatArray
 
 def simulate(
     model: StateSpaceModel,
-    inputs: FloatArray | TimeSignals,
+    inputs: ArrayInput | TimeSignals,
     *,
     dt: float | None = None,
     hold: Hold = Hold.ZOH,
-    x0: FloatArray | None = None,
+    x0: ArrayInput | None = None,
 ) -> SimulationResult:
     """Simulate ``model`` for the sampled ``inputs``.
 
@@ -168,8 +168,6 @@ def simulate(
         drive = u[:-1] @ (hm.Gamma0 - hm.Gamma1).T + u[1:] @ hm.Gamma1.T
         states = _propagate(hm.Phi, drive, x_init)
     y = states @ model.C.T + u @ model.D.T
-    time = t0 + step * np.arange(u.shape[0])
-    outputs = TimeSignals(
-        time=time, values=y, names=model.output_names, units=model.output_units
-    )
+    time = t0 + step * np.arange(u.shape[0], dtype=float)
+    outputs = TimeSignals(time=time, values=y, names=model.output_names, units=model.output_units)
     return SimulationResult(outputs=outputs, states=states)

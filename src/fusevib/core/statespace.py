@@ -24,6 +24,7 @@ import scipy.signal
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import (
+    ComplexArray,
     FloatArray,
     as_labels,
     as_matrix,
@@ -80,23 +81,35 @@ class StateSpaceModel:
         D = as_matrix(self.D, "D", shape=(p, m)) if np.size(self.D) else np.zeros((p, m))
         K = None if self.K is None else as_matrix(self.K, "K", shape=(n, p))
         dt = None if self.dt is None else as_scalar(self.dt, "dt", positive=True, unit="s")
-        inputs = as_labels(self.input_names, "input_names", length=m) if self.input_names else (
-            default_labels("u", m)
+        inputs = (
+            as_labels(self.input_names, "input_names", length=m)
+            if self.input_names
+            else (default_labels("u", m))
         )
         outputs = (
             as_labels(self.output_names, "output_names", length=p)
             if self.output_names
             else default_labels("y", p)
         )
-        states = as_labels(self.state_names, "state_names", length=n) if self.state_names else (
-            default_labels("x", n)
+        states = (
+            as_labels(self.state_names, "state_names", length=n)
+            if self.state_names
+            else (default_labels("x", n))
         )
         in_units = _units(self.input_units, m, "input_units")
         out_units = _units(self.output_units, p, "output_units")
         for name, value in (
-            ("A", A), ("B", B), ("C", C), ("D", D), ("K", K), ("dt", dt),
-            ("input_names", inputs), ("output_names", outputs), ("state_names", states),
-            ("input_units", in_units), ("output_units", out_units),
+            ("A", A),
+            ("B", B),
+            ("C", C),
+            ("D", D),
+            ("K", K),
+            ("dt", dt),
+            ("input_names", inputs),
+            ("output_names", outputs),
+            ("state_names", states),
+            ("input_units", in_units),
+            ("output_units", out_units),
         ):
             object.__setattr__(self, name, value)
 
@@ -121,17 +134,26 @@ class StateSpaceModel:
         """True for a discrete-time model."""
         return self.dt is not None
 
-    def poles(self) -> FloatArray:
+    def poles(self) -> ComplexArray:
         """Eigenvalues of ``A`` (1/s in continuous time, on the z-plane in discrete time)."""
-        return np.linalg.eigvals(self.A)  # type: ignore[no-any-return]
+        return np.asarray(np.linalg.eigvals(self.A))
 
     def replace(self, **changes: Any) -> StateSpaceModel:
         """A copy with some fields changed (validated again)."""
         fields = {
             name: getattr(self, name)
             for name in (
-                "A", "B", "C", "D", "K", "dt", "input_names", "output_names", "state_names",
-                "input_units", "output_units",
+                "A",
+                "B",
+                "C",
+                "D",
+                "K",
+                "dt",
+                "input_names",
+                "output_names",
+                "state_names",
+                "input_units",
+                "output_units",
             )
         }
         fields.update(changes)
@@ -146,8 +168,13 @@ class StateSpaceModel:
         import control
 
         return control.ss(
-            self.A, self.B, self.C, self.D, 0 if self.dt is None else self.dt,
-            inputs=list(self.input_names), outputs=list(self.output_names),
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            0 if self.dt is None else self.dt,
+            inputs=list(self.input_names),
+            outputs=list(self.output_names),
             states=list(self.state_names),
         )
 
@@ -168,9 +195,13 @@ class StateSpaceModel:
         if dt is True:
             raise ValidationError("system.dt: expected a sample time in s, got True (unspecified)")
         return cls(
-            A=system.A, B=system.B, C=system.C, D=system.D,
+            A=system.A,
+            B=system.B,
+            C=system.C,
+            D=system.D,
             dt=None if dt in (0, None) else float(dt),
-            input_names=tuple(system.input_labels), output_names=tuple(system.output_labels),
+            input_names=tuple(system.input_labels),
+            output_names=tuple(system.output_labels),
             state_names=tuple(system.state_labels),
         )
 
@@ -189,7 +220,13 @@ class StateSpaceModel:
             )
         ss = system.to_ss()
         dt = getattr(ss, "dt", None)
-        return cls(A=ss.A, B=ss.B, C=ss.C, D=ss.D, dt=None if dt is None else float(dt))
+        return cls(
+            A=np.asarray(ss.A, dtype=float),
+            B=np.asarray(ss.B, dtype=float),
+            C=np.asarray(ss.C, dtype=float),
+            D=np.asarray(ss.D, dtype=float),
+            dt=None if dt is None else float(dt),
+        )
 
 
 def _units(value: Any, count: int, name: str) -> tuple[str, ...]:

@@ -31,13 +31,13 @@ def dense(matrix: Operator) -> FloatArray:
 
 
 def _check_symmetric(matrix: Operator, name: str) -> None:
-    asym = matrix - matrix.T
-    if sp.issparse(asym):
-        asym_norm = float(np.abs(asym).max()) if asym.nnz else 0.0
-        scale = float(np.abs(matrix).max()) if matrix.nnz else 0.0
+    if isinstance(matrix, np.ndarray):
+        asym_norm = float(np.max(np.abs(matrix - matrix.T), initial=0.0))
+        scale = float(np.max(np.abs(matrix), initial=0.0))
     else:
-        asym_norm = float(np.max(np.abs(asym))) if asym.size else 0.0
-        scale = float(np.max(np.abs(matrix))) if matrix.size else 0.0
+        difference = sp.csr_array(matrix - matrix.T)
+        asym_norm = float(abs(difference).max()) if difference.nnz else 0.0
+        scale = float(abs(matrix).max()) if matrix.nnz else 0.0
     if asym_norm > SYMMETRY_RTOL * max(scale, np.finfo(float).tiny):
         raise ValidationError(
             f"{name}: expected a symmetric matrix, got max |{name} - {name}^T| = {asym_norm:.6g} "
@@ -91,8 +91,10 @@ class StructuralModel:
             C = as_square_operator(self.C, "C", size=n)
         for matrix, name in ((M, "M"), (K, "K"), (C, "C")):
             _check_symmetric(matrix, name)
-        labels = as_labels(self.dof_labels, "dof_labels", length=n) if self.dof_labels else (
-            default_labels("q", n)
+        labels = (
+            as_labels(self.dof_labels, "dof_labels", length=n)
+            if self.dof_labels
+            else (default_labels("q", n))
         )
         units = tuple(self.dof_units) if self.dof_units else ("m",) * n
         if len(units) != n:

@@ -9,15 +9,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import scipy.sparse as sp
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from fusevib.core.exceptions import DimensionError, ValidationError
 
 FloatArray = NDArray[np.float64]
+#: Anything numpy converts to an array (lists, tuples, arrays, scalars).
+ArrayInput = ArrayLike
 ComplexArray = NDArray[np.complex128]
 
 Shape = tuple[int | None, ...]
@@ -77,21 +79,25 @@ def as_matrix(
     if array.ndim == 0:
         array = array.reshape(1, 1)
     if array.ndim != 2:
-        raise DimensionError(f"{name}: expected a 2-D matrix, got an array with shape {array.shape}")
+        raise DimensionError(
+            f"{name}: expected a 2-D matrix, got an array with shape {array.shape}"
+        )
     _check_shape(array.shape, shape, name)
     if finite and not np.all(np.isfinite(array)):
         raise ValidationError(f"{name}: contains NaN or infinite entries")
     return readonly(array)
 
 
-def as_square_operator(value: Any, name: str, *, size: int | None = None) -> FloatArray | sp.csr_array:
+def as_square_operator(
+    value: Any, name: str, *, size: int | None = None
+) -> FloatArray | sp.csr_array:
     """Convert a structural matrix (M, C or K) to a read-only dense array or a CSR sparse array.
 
     Sparse input stays sparse (``scipy.sparse.csr_array``); dense input becomes a read-only
     float64 array. The matrix must be square, finite and, when ``size`` is given, of that size.
     """
     if sp.issparse(value):
-        matrix = sp.csr_array(value, dtype=np.float64)
+        matrix: sp.csr_array = sp.csr_array(cast(Any, value), dtype=np.float64)
         if matrix.shape[0] != matrix.shape[1]:
             raise DimensionError(f"{name}: expected a square matrix, got shape {matrix.shape}")
         if size is not None and matrix.shape[0] != size:
@@ -106,7 +112,9 @@ def as_square_operator(value: Any, name: str, *, size: int | None = None) -> Flo
     return dense
 
 
-def as_vector(value: Any, name: str, *, length: int | None = None, finite: bool = True) -> FloatArray:
+def as_vector(
+    value: Any, name: str, *, length: int | None = None, finite: bool = True
+) -> FloatArray:
     """Convert ``value`` to a read-only 1-D float array of the given length (scalars become length 1)."""
     try:
         array = np.array(value, dtype=np.float64)
@@ -117,7 +125,9 @@ def as_vector(value: Any, name: str, *, length: int | None = None, finite: bool 
     if array.ndim == 0:
         array = array.reshape(1)
     if array.ndim != 1:
-        raise DimensionError(f"{name}: expected a 1-D vector, got an array with shape {array.shape}")
+        raise DimensionError(
+            f"{name}: expected a 1-D vector, got an array with shape {array.shape}"
+        )
     if length is not None and array.shape[0] != length:
         raise DimensionError(f"{name}: expected length {length}, got length {array.shape[0]}")
     if finite and not np.all(np.isfinite(array)):
@@ -182,7 +192,9 @@ def as_scalar(
 def as_labels(value: Iterable[Any], name: str, *, length: int | None = None) -> tuple[str, ...]:
     """Convert ``value`` to a tuple of unique, non-empty strings of the given length."""
     if isinstance(value, str):
-        raise ValidationError(f"{name}: expected a sequence of names, got the single string {value!r}")
+        raise ValidationError(
+            f"{name}: expected a sequence of names, got the single string {value!r}"
+        )
     labels = tuple(value)
     for label in labels:
         if not isinstance(label, str) or not label:

@@ -15,7 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.validation import FloatArray, as_labels, as_scalar, as_vector, index_of, readonly
+from fusevib.core.validation import (
+    ArrayInput,
+    FloatArray,
+    as_labels,
+    as_scalar,
+    as_vector,
+    index_of,
+    readonly,
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,12 +73,12 @@ class StepLoad:
 
     forces: PointLoads
 
-    def waveform(self, time: FloatArray) -> FloatArray:
+    def waveform(self, time: ArrayInput) -> FloatArray:
         """Time factor of the load, shape (n_samples,): 1 for ``t >= 0``, 0 before."""
         t = np.asarray(time, dtype=float)
         return np.where(t >= 0.0, 1.0, 0.0)
 
-    def sample(self, time: FloatArray) -> FloatArray:
+    def sample(self, time: ArrayInput) -> FloatArray:
         """Input forces at ``time`` (s), shape (n_samples, n_inputs) (N)."""
         return np.outer(self.waveform(time), self.forces.amplitudes)
 
@@ -108,12 +116,12 @@ class SineLoad:
         """Forcing frequency (Hz)."""
         return self.angular_frequency / (2.0 * np.pi)
 
-    def waveform(self, time: FloatArray) -> FloatArray:
+    def waveform(self, time: ArrayInput) -> FloatArray:
         """Time factor ``sin(Omega t)`` for ``t >= 0`` (0 before), shape (n_samples,)."""
         t = np.asarray(time, dtype=float)
         return np.where(t >= 0.0, np.sin(self.angular_frequency * t), 0.0)
 
-    def sample(self, time: FloatArray) -> FloatArray:
+    def sample(self, time: ArrayInput) -> FloatArray:
         """Input forces at ``time`` (s), shape (n_samples, n_inputs) (N)."""
         return np.outer(self.waveform(time), self.forces.amplitudes)
 

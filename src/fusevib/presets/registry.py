@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.structural import StructuralModel
 from fusevib.loads.deterministic import DeterministicLoad

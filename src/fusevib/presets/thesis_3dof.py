@@ -23,7 +23,7 @@ import numpy as np
 
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import as_scalar
-from fusevib.loads.deterministic import PointLoads, SineLoad, StepLoad
+from fusevib.loads.deterministic import DeterministicLoad, PointLoads, SineLoad, StepLoad
 from fusevib.presets.registry import Preset
 from fusevib.structure.damping import ModalDamping
 from fusevib.structure.lumped import GROUND, Spring, lumped_model
@@ -77,7 +77,7 @@ def thesis_3dof(
     )
     inputs = ("x1", "x3")
     omega = SINE_NUMBER if sine_reading is SineReading.EQUATIONS else 2.0 * np.pi * SINE_NUMBER
-    loads = {
+    loads: dict[str, DeterministicLoad] = {
         "step": StepLoad(PointLoads(dofs=inputs, amplitudes=np.array([-5.0, -10.0]))),
         "sine": SineLoad(
             PointLoads(dofs=inputs, amplitudes=np.array([SINE_AMPLITUDE_N, SINE_AMPLITUDE_N])),
@@ -115,8 +115,13 @@ def thesis_eq_2_26_state_space() -> StateSpaceModel:
     B[3, 0] = B[5, 1] = 0.5
     C = np.array([[0.0, 1.0, 0.0, 0.0, 0.0, 0.0]])
     return StateSpaceModel(
-        A=A, B=B, C=C, D=np.zeros((1, 2)),
-        input_names=("F_x1", "F_x3"), output_names=("x2",),
+        A=A,
+        B=B,
+        C=C,
+        D=np.zeros((1, 2)),
+        input_names=("F_x1", "F_x3"),
+        output_names=("x2",),
         state_names=("q_x1", "q_x2", "q_x3", "v_x1", "v_x2", "v_x3"),
-        input_units=("N", "N"), output_units=("m",),
+        input_units=("N", "N"),
+        output_units=("m",),
     )

@@ -19,6 +19,7 @@ from fusevib.analysis.state_space import structural_state_space
 from fusevib.analysis.superposition import closed_form_response
 from fusevib.analysis.transient import Hold, simulate
 from fusevib.io.tables import write_columns_csv
+from fusevib.loads.deterministic import SineLoad
 from fusevib.presets import SineReading, thesis_3dof, thesis_eq_2_26_state_space
 from fusevib.report import plots
 from fusevib.report import thesis_values as thesis
@@ -34,7 +35,9 @@ class ChapterResult:
     notes: list[str] = field(default_factory=list)
 
 
-def comparison_row(quantity: str, thesis_value: float, fusevib_value: float, unit: str, note: str) -> dict[str, Any]:
+def comparison_row(
+    quantity: str, thesis_value: float, fusevib_value: float, unit: str, note: str
+) -> dict[str, Any]:
     """One ``thesis_comparison`` row with the relative difference (None when the thesis says 0)."""
     relative = None if thesis_value == 0.0 else (fusevib_value - thesis_value) / abs(thesis_value)
     return {
@@ -61,83 +64,168 @@ def run_chapter2(
     progress("chapter 2: modal analysis")
     f = modal.natural_frequencies_hz
     for r in range(3):
-        rows.append(comparison_row(
-            f"mode {r + 1} natural frequency (Table 3, theoretical)", thesis.TABLE_3_THEORETICAL_HZ[r],
-            f[r], "Hz", "agrees to the thesis's rounding"))
-        rows.append(comparison_row(
-            f"mode {r + 1} natural frequency (Table 3, ANSYS)", thesis.TABLE_3_ANSYS_HZ[r], f[r], "Hz",
-            "the thesis's ANSYS model differs from its own lumped model by up to 0.8 %"))
+        rows.append(
+            comparison_row(
+                f"mode {r + 1} natural frequency (Table 3, theoretical)",
+                thesis.TABLE_3_THEORETICAL_HZ[r],
+                f[r],
+                "Hz",
+                "agrees to the thesis's rounding",
+            )
+        )
+        rows.append(
+            comparison_row(
+                f"mode {r + 1} natural frequency (Table 3, ANSYS)",
+                thesis.TABLE_3_ANSYS_HZ[r],
+                f[r],
+                "Hz",
+                "the thesis's ANSYS model differs from its own lumped model by up to 0.8 %",
+            )
+        )
     ratios = modal.mode_shapes[1] / modal.mode_shapes[0]
     for r in range(3):
         printed = thesis.EQ_2_7_MODE_SHAPES[r][1]
-        rows.append(comparison_row(
-            f"mode {r + 1} shape x2/x1 (Eq. 2.7)", printed, ratios[r], "1",
-            "Eq. 2.7 is wrong for modes 1 and 3 ([1, 1, 1] is not a mode; the solution of "
-            "(K - w^2 M) x = 0 is [1, 2.478, 1]); its mass-normalised matrix is right"
-            if r != 1 else "antisymmetric mode, fuselage at rest"))
+        rows.append(
+            comparison_row(
+                f"mode {r + 1} shape x2/x1 (Eq. 2.7)",
+                printed,
+                ratios[r],
+                "1",
+                "Eq. 2.7 is wrong for modes 1 and 3 ([1, 1, 1] is not a mode; the solution of "
+                "(K - w^2 M) x = 0 is [1, 2.478, 1]); its mass-normalised matrix is right"
+                if r != 1
+                else "antisymmetric mode, fuselage at rest",
+            )
+        )
     for r in range(3):
         for i, dof in enumerate(model.dof_labels):
-            rows.append(comparison_row(
-                f"mass-normalised mode {r + 1}, {dof}", thesis.MASS_NORMALISED_ROWS_ARE_MODES[r][i],
-                modal.mode_shapes[i, r], "kg^-1/2",
-                "the thesis prints this matrix with one row per mode; its slight asymmetry "
-                "(0.4997/-0.5003) is rounding"))
+            rows.append(
+                comparison_row(
+                    f"mass-normalised mode {r + 1}, {dof}",
+                    thesis.MASS_NORMALISED_ROWS_ARE_MODES[r][i],
+                    modal.mode_shapes[i, r],
+                    "kg^-1/2",
+                    "the thesis prints this matrix with one row per mode; its slight asymmetry "
+                    "(0.4997/-0.5003) is rounding",
+                )
+            )
     poly = characteristic_polynomial(model)
     for power, (printed, ours) in enumerate(zip(thesis.EQ_2_5_COEFFICIENTS, poly, strict=True)):
-        rows.append(comparison_row(
-            f"characteristic polynomial coefficient of lambda^{3 - power} (Eq. 2.5)", printed, ours,
-            "SI (kg, N/m)",
-            "Eq. 2.5 writes omega for lambda = omega^2"))
-    fig = plots.mode_shapes(model.dof_labels, modal.mode_shapes, f, title="Thesis 3-DOF model: mode shapes")
-    result.figures.append(("ch2_mode_shapes.png", "Mass-normalised mode shapes of the 3-DOF model "
-                           "(x1 wing 1, x2 fuselage, x3 wing 2).", plots.save_png(fig, figures_dir / "ch2_mode_shapes.png")))
-    write_columns_csv(figures_dir / "ch2_mode_shapes.csv", ["mode", "frequency_hz", *model.dof_labels],
-                      np.column_stack([np.arange(1, 4), f, modal.mode_shapes.T]))
+        rows.append(
+            comparison_row(
+                f"characteristic polynomial coefficient of lambda^{3 - power} (Eq. 2.5)",
+                printed,
+                ours,
+                "SI (kg, N/m)",
+                "Eq. 2.5 writes omega for lambda = omega^2",
+            )
+        )
+    fig = plots.mode_shapes(
+        model.dof_labels, modal.mode_shapes, f, title="Thesis 3-DOF model: mode shapes"
+    )
+    result.figures.append(
+        (
+            "ch2_mode_shapes.png",
+            "Mass-normalised mode shapes of the 3-DOF model (x1 wing 1, x2 fuselage, x3 wing 2).",
+            plots.save_png(fig, figures_dir / "ch2_mode_shapes.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch2_mode_shapes.csv",
+        ["mode", "frequency_hz", *model.dof_labels],
+        np.column_stack([np.arange(1, 4), f, modal.mode_shapes.T]),
+    )
 
     # --- Generalised forces and the step response (Eqs. 2.15-2.21) ------------------------
     progress("chapter 2: step and sine responses")
     step, sine = preset.load("step"), preset.load("sine")
+    assert isinstance(sine, SineLoad)
     Q_step = modal.mode_shapes.T @ step.forces.force_vector(model.dof_labels)
     Q_sine = modal.mode_shapes.T @ sine.forces.force_vector(model.dof_labels)
     for r in range(3):
-        rows.append(comparison_row(f"step generalised force Q{r + 1} (after Eq. 2.15)", thesis.Q_STEP[r],
-                                   Q_step[r], "N kg^-1/2", "rounding"))
-        rows.append(comparison_row(f"sine generalised force amplitude Q{r + 1} (after Eq. 2.15)",
-                                   thesis.Q_SINE_AMPLITUDE[r], Q_sine[r], "N kg^-1/2",
-                                   "exactly 0 for equal wing forces on the antisymmetric mode"
-                                   if r == 1 else "rounding"))
+        rows.append(
+            comparison_row(
+                f"step generalised force Q{r + 1} (after Eq. 2.15)",
+                thesis.Q_STEP[r],
+                Q_step[r],
+                "N kg^-1/2",
+                "rounding",
+            )
+        )
+        rows.append(
+            comparison_row(
+                f"sine generalised force amplitude Q{r + 1} (after Eq. 2.15)",
+                thesis.Q_SINE_AMPLITUDE[r],
+                Q_sine[r],
+                "N kg^-1/2",
+                "exactly 0 for equal wing forces on the antisymmetric mode"
+                if r == 1
+                else "rounding",
+            )
+        )
     dt = 0.001 if quick else 0.0005
-    t = dt * np.arange(int(round(5.0 / dt)) + 1)
+    t = dt * np.arange(round(5.0 / dt) + 1)
     closed_step = closed_form_response(model, step, t)
     static = closed_form_response(model, step, [1e3]).values[0]
     for i, dof in enumerate(model.dof_labels):
-        rows.append(comparison_row(f"step steady state {dof} (Eqs. 2.19-2.21)",
-                                   thesis.STEP_STEADY_STATE_M[i], static[i], "m", "K^-1 F"))
+        rows.append(
+            comparison_row(
+                f"step steady state {dof} (Eqs. 2.19-2.21)",
+                thesis.STEP_STEADY_STATE_M[i],
+                static[i],
+                "m",
+                "K^-1 F",
+            )
+        )
     sigma = modal.damping_ratios * modal.natural_frequencies_rad_s
     for r, order in enumerate((0, 1, 2)):
-        rows.append(comparison_row(f"mode {r + 1} decay rate zeta*omega (Eqs. 2.19-2.21)",
-                                   thesis.STEP_DECAY_RATES[r], sigma[order], "1/s",
-                                   "Eq. 2.17 uses 0.6909, 2.3310, 2.3994 (2 %, not 5 %); Eqs. 2.19-2.21 use 5 %"))
-        rows.append(comparison_row(f"mode {r + 1} damped frequency (Eqs. 2.19-2.21)",
-                                   thesis.STEP_DAMPED_FREQUENCIES[r], modal.damped_frequencies_rad_s[order],
-                                   "rad/s",
-                                   "the thesis uses the undamped 116.55 rad/s for mode 2" if r == 1 else "rounding"))
+        rows.append(
+            comparison_row(
+                f"mode {r + 1} decay rate zeta*omega (Eqs. 2.19-2.21)",
+                thesis.STEP_DECAY_RATES[r],
+                sigma[order],
+                "1/s",
+                "Eq. 2.17 uses 0.6909, 2.3310, 2.3994 (2 %, not 5 %); Eqs. 2.19-2.21 use 5 %",
+            )
+        )
+        rows.append(
+            comparison_row(
+                f"mode {r + 1} damped frequency (Eqs. 2.19-2.21)",
+                thesis.STEP_DAMPED_FREQUENCIES[r],
+                modal.damped_frequencies_rad_s[order],
+                "rad/s",
+                "the thesis uses the undamped 116.55 rad/s for mode 2" if r == 1 else "rounding",
+            )
+        )
     system = structural_state_space(model, preset.input_dofs)
     sim_step = simulate(system, step.sample(t), dt=dt, hold=Hold.ZOH).outputs
     thesis_step = thesis.eq_2_20_fuselage_step(t)
     x2 = closed_step.channel("x2")
     step_gap = float(np.max(np.abs(sim_step.channel("x2") - x2)) / np.max(np.abs(x2)))
     thesis_step_gap = float(np.max(np.abs(thesis_step - x2)) / np.max(np.abs(x2)))
-    fig = plots.time_comparison(t, [("fusevib closed form (modal superposition)", x2, "-"),
-                                    ("fusevib exact state-space (ZOH)", sim_step.channel("x2"), "--"),
-                                    ("thesis Eq. 2.20 as printed", thesis_step, ":")],
-                                title="Fuselage response to the step load (-5 N on wing 1, -10 N on wing 2)",
-                                ylabel="x2 (mm)", scale=1e3)
-    result.figures.append(("ch2_step_fuselage.png", "Fuselage step response (thesis Fig. 10).",
-                           plots.save_png(fig, figures_dir / "ch2_step_fuselage.png")))
-    write_columns_csv(figures_dir / "ch2_step_fuselage.csv",
-                      ["time", "x2_closed_form", "x2_state_space", "x2_thesis_eq_2_20"],
-                      np.column_stack([t, x2, sim_step.channel("x2"), thesis_step]))
+    fig = plots.time_comparison(
+        t,
+        [
+            ("fusevib closed form (modal superposition)", x2, "-"),
+            ("fusevib exact state-space (ZOH)", sim_step.channel("x2"), "--"),
+            ("thesis Eq. 2.20 as printed", thesis_step, ":"),
+        ],
+        title="Fuselage response to the step load (-5 N on wing 1, -10 N on wing 2)",
+        ylabel="x2 (mm)",
+        scale=1e3,
+    )
+    result.figures.append(
+        (
+            "ch2_step_fuselage.png",
+            "Fuselage step response (thesis Fig. 10).",
+            plots.save_png(fig, figures_dir / "ch2_step_fuselage.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch2_step_fuselage.csv",
+        ["time", "x2_closed_form", "x2_state_space", "x2_thesis_eq_2_20"],
+        np.column_stack([t, x2, sim_step.channel("x2"), thesis_step]),
+    )
 
     # --- Sine response (Eqs. 2.18, 2.22-2.23) -----------------------------------------------
     closed_sine = closed_form_response(model, sine, t)
@@ -145,52 +233,105 @@ def run_chapter2(
     thesis_sine = thesis.eq_2_23_fuselage_sine(t)
     x2s = closed_sine.channel("x2")
     sine_gap = float(np.max(np.abs(sim_sine.channel("x2") - x2s)) / np.max(np.abs(x2s)))
-    steady_amp = float(np.abs(frf_full(model, preset.input_dofs, [10.0 / (2 * np.pi)]).H[0, 1, :]
-                              @ sine.forces.amplitudes))
+    steady_amp = float(
+        np.abs(
+            frf_full(model, preset.input_dofs, [10.0 / (2 * np.pi)]).H[0, 1, :]
+            @ sine.forces.amplitudes
+        )
+    )
     text_reading = thesis_3dof(sine_reading=SineReading.TEXT)
-    steady_amp_10hz = float(np.abs(frf_full(model, preset.input_dofs, [10.0]).H[0, 1, :]
-                                   @ text_reading.load("sine").forces.amplitudes))
-    rows.append(comparison_row("fuselage steady sine amplitude, sin(10 t) load (Eq. 2.23)",
-                               3.1751e-4 - 2.6325e-7, steady_amp, "m",
-                               "Eq. 2.23 multiplies a step response by sin(10 t); fusevib's value is "
-                               "the exact steady-state amplitude |H_x2(10 rad/s)| F"))
-    fig = plots.time_comparison(t, [("fusevib closed form (modal superposition)", x2s, "-"),
-                                    ("fusevib exact state-space (FOH)", sim_sine.channel("x2"), "--"),
-                                    ("thesis Eq. 2.23 as printed", thesis_sine, ":")],
-                                title="Fuselage response to -5 sin(10 t) N on both wings",
-                                ylabel="x2 (mm)", scale=1e3)
-    result.figures.append(("ch2_sine_fuselage.png", "Fuselage sine response (thesis Fig. 11). The "
-                           "load is sin(10 t), i.e. 10 rad/s, as in the thesis's equations.",
-                           plots.save_png(fig, figures_dir / "ch2_sine_fuselage.png")))
-    write_columns_csv(figures_dir / "ch2_sine_fuselage.csv",
-                      ["time", "x2_closed_form", "x2_state_space", "x2_thesis_eq_2_23"],
-                      np.column_stack([t, x2s, sim_sine.channel("x2"), thesis_sine]))
+    steady_amp_10hz = float(
+        np.abs(
+            frf_full(model, preset.input_dofs, [10.0]).H[0, 1, :]
+            @ text_reading.load("sine").forces.amplitudes
+        )
+    )
+    rows.append(
+        comparison_row(
+            "fuselage steady sine amplitude, sin(10 t) load (Eq. 2.23)",
+            3.1751e-4 - 2.6325e-7,
+            steady_amp,
+            "m",
+            "Eq. 2.23 multiplies a step response by sin(10 t); fusevib's value is "
+            "the exact steady-state amplitude |H_x2(10 rad/s)| F",
+        )
+    )
+    fig = plots.time_comparison(
+        t,
+        [
+            ("fusevib closed form (modal superposition)", x2s, "-"),
+            ("fusevib exact state-space (FOH)", sim_sine.channel("x2"), "--"),
+            ("thesis Eq. 2.23 as printed", thesis_sine, ":"),
+        ],
+        title="Fuselage response to -5 sin(10 t) N on both wings",
+        ylabel="x2 (mm)",
+        scale=1e3,
+    )
+    result.figures.append(
+        (
+            "ch2_sine_fuselage.png",
+            "Fuselage sine response (thesis Fig. 11). The "
+            "load is sin(10 t), i.e. 10 rad/s, as in the thesis's equations.",
+            plots.save_png(fig, figures_dir / "ch2_sine_fuselage.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch2_sine_fuselage.csv",
+        ["time", "x2_closed_form", "x2_state_space", "x2_thesis_eq_2_23"],
+        np.column_stack([t, x2s, sim_sine.channel("x2"), thesis_sine]),
+    )
 
     # --- Eq. 2.26 state space and the FRF (Figs. 15-16) -------------------------------------
     progress("chapter 2: state space and frequency response")
-    printed = thesis_eq_2_26_state_space()
-    printed_poles = printed.poles()
+    eq226 = thesis_eq_2_26_state_space()
+    printed_poles = eq226.poles()
     printed_poles = printed_poles[printed_poles.imag > 0]
     printed_poles = printed_poles[np.argsort(np.abs(printed_poles))]
     printed_zeta = -printed_poles.real / np.abs(printed_poles)
-    C_implied = -np.diag([2.0, 10.0, 2.0]) @ printed.A[3:, 3:]
+    C_implied = -np.diag([2.0, 10.0, 2.0]) @ eq226.A[3:, 3:]
     asymmetry = float(np.max(np.abs(C_implied - C_implied.T)))
     n_freq = 201 if quick else 801
     freqs = np.linspace(0.0, 40.0, n_freq)
     both = np.array([1.0, 1.0])  # 1 N on both wings, as in the thesis's harmonic analysis
     H_full = frf_full(model, preset.input_dofs, freqs).H[:, 1, :] @ both
     H_modal = frf_modal(modal, preset.input_dofs, freqs).H[:, 1, :] @ both
-    H_printed = frf_state_space(printed, freqs).H[:, 0, :] @ both
-    fig = plots.bode(freqs, [("fusevib (full matrices)", H_full, "-"), ("fusevib (modal superposition)", H_modal, "--"),
-                             ("thesis Eq. 2.26 as printed", H_printed, ":")],
-                     title="Fuselage receptance x2 / F, 1 N on both wings", unit="m/N")
-    result.figures.append(("ch2_frf_fuselage.png", "Bode magnitude and phase of the fuselage response "
-                           "(thesis Figs. 15-16).", plots.save_png(fig, figures_dir / "ch2_frf_fuselage.png")))
-    write_columns_csv(figures_dir / "ch2_frf_fuselage.csv",
-                      ["frequency_hz", "mag_full_m_per_N", "phase_full_deg", "mag_thesis_eq_2_26_m_per_N",
-                       "phase_thesis_eq_2_26_deg"],
-                      np.column_stack([freqs, np.abs(H_full), np.degrees(np.angle(H_full)),
-                                       np.abs(H_printed), np.degrees(np.angle(H_printed))]))
+    H_printed = frf_state_space(eq226, freqs).H[:, 0, :] @ both
+    fig = plots.bode(
+        freqs,
+        [
+            ("fusevib (full matrices)", H_full, "-"),
+            ("fusevib (modal superposition)", H_modal, "--"),
+            ("thesis Eq. 2.26 as printed", H_printed, ":"),
+        ],
+        title="Fuselage receptance x2 / F, 1 N on both wings",
+        unit="m/N",
+    )
+    result.figures.append(
+        (
+            "ch2_frf_fuselage.png",
+            "Bode magnitude and phase of the fuselage response (thesis Figs. 15-16).",
+            plots.save_png(fig, figures_dir / "ch2_frf_fuselage.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch2_frf_fuselage.csv",
+        [
+            "frequency_hz",
+            "mag_full_m_per_N",
+            "phase_full_deg",
+            "mag_thesis_eq_2_26_m_per_N",
+            "phase_thesis_eq_2_26_deg",
+        ],
+        np.column_stack(
+            [
+                freqs,
+                np.abs(H_full),
+                np.degrees(np.angle(H_full)),
+                np.abs(H_printed),
+                np.degrees(np.angle(H_printed)),
+            ]
+        ),
+    )
 
     result.metrics = {
         "dof_labels": list(model.dof_labels),

@@ -58,6 +58,11 @@ def comparison_table(rows: Sequence[dict[str, Any]]) -> str:
     )
 
 
+def escape(text: str) -> str:
+    """HTML-escape ``text`` (quotes included)."""
+    return html.escape(text)
+
+
 def figure_block(png: bytes, caption: str, alt: str) -> str:
     """A figure with its PNG embedded as a data URI."""
     data = base64.b64encode(png).decode("ascii")
@@ -69,11 +74,13 @@ def figure_block(png: bytes, caption: str, alt: str) -> str:
 
 def page(title: str, subtitle: str, sections: Sequence[tuple[str, str]]) -> str:
     """The whole document; ``sections`` are ``(heading, inner_html)``."""
-    parts = "\n".join(f"<section><h2>{html.escape(h)}</h2>\n{body}</section>" for h, body in sections)
+    parts = "\n".join(
+        f"<section><h2>{html.escape(h)}</h2>\n{body}</section>" for h, body in sections
+    )
     return (
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
         f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>"
-        f"<h1>{html.escape(title)}</h1><p class=\"subtitle\">{html.escape(subtitle)}</p>\n{parts}\n"
+        f'<h1>{html.escape(title)}</h1><p class="subtitle">{html.escape(subtitle)}</p>\n{parts}\n'
         "</body></html>\n"
     )

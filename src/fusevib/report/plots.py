@@ -40,8 +40,14 @@ def time_comparison(
     fig = Figure(figsize=(8.0, 3.6), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, values, style) in enumerate(curves):
-        ax.plot(time, np.asarray(values) * scale, style, color=PALETTE[i % len(PALETTE)],
-                label=label, linewidth=1.4 if style == "-" else 1.1)
+        ax.plot(
+            time,
+            np.asarray(values) * scale,
+            style,
+            color=PALETTE[i % len(PALETTE)],
+            label=label,
+            linewidth=1.4 if style == "-" else 1.1,
+        )
     ax.set_xlabel("time (s)")
     ax.set_ylabel(ylabel)
     ax.set_title(title)

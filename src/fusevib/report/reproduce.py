@@ -80,7 +80,10 @@ def run_reproduce(
     try:
         figures = staging / "figures"
         figures.mkdir()
-        ch2 = _stage("chapter 2 (lumped model)", lambda: run_chapter2(figures, quick=quick, progress=progress))
+        ch2 = _stage(
+            "chapter 2 (lumped model)",
+            lambda: run_chapter2(figures, quick=quick, progress=progress),
+        )
         progress("report: metrics.json and report.html")
         metrics: dict[str, Any] = {
             "schema": METRICS_SCHEMA,
@@ -92,13 +95,19 @@ def run_reproduce(
         }
         atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
         sections = [
-            ("Chapter 2: the 3-DOF lumped model",
-             "<p>Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
-             "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.</p>"
-             + "".join(html.figure_block(png, caption, name) for name, caption, png in ch2.figures)
-             + "<h3>Where the thesis is wrong, and what fusevib does</h3><ul class=\"notes\">"
-             + "".join(f"<li>{html.html.escape(note)}</li>" for note in ch2.notes) + "</ul>"
-             + "<h3>Thesis numbers reproduced</h3>" + html.comparison_table(ch2.comparison)),
+            (
+                "Chapter 2: the 3-DOF lumped model",
+                "<p>Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
+                "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.</p>"
+                + "".join(
+                    html.figure_block(png, caption, name) for name, caption, png in ch2.figures
+                )
+                + '<h3>Where the thesis is wrong, and what fusevib does</h3><ul class="notes">'
+                + "".join(f"<li>{html.escape(note)}</li>" for note in ch2.notes)
+                + "</ul>"
+                + "<h3>Thesis numbers reproduced</h3>"
+                + html.comparison_table(ch2.comparison),
+            ),
         ]
         document = html.page(
             "fusevib: reproducing 'Prediction of aircraft fuselage vibration'",

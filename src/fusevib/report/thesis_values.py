@@ -40,7 +40,8 @@ def eq_2_20_fuselage_step(t: np.ndarray) -> np.ndarray:
     """The thesis's closed-form fuselage step response, Eq. 2.20, as printed (m)."""
     return (
         np.exp(-1.7271 * t) * (4.762e-4 * np.cos(34.499 * t) + 2.384e-5 * np.sin(34.499 * t))
-        - np.exp(-5.9984 * t) * (3.9493e-5 * np.cos(119.8178 * t) + 1.9771e-6 * np.sin(119.8178 * t))
+        - np.exp(-5.9984 * t)
+        * (3.9493e-5 * np.cos(119.8178 * t) + 1.9771e-6 * np.sin(119.8178 * t))
         - 4.3671e-4
     )
 

@@ -77,7 +77,9 @@ class RayleighDamping:
     beta: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "alpha", as_scalar(self.alpha, "alpha", nonnegative=True, unit="1/s"))
+        object.__setattr__(
+            self, "alpha", as_scalar(self.alpha, "alpha", nonnegative=True, unit="1/s")
+        )
         object.__setattr__(self, "beta", as_scalar(self.beta, "beta", nonnegative=True, unit="s"))
 
     @classmethod
@@ -128,10 +130,11 @@ def damping_matrix(M: Operator, K: Operator, spec: DampingSpec) -> FloatArray:
     Returns
     -------
     numpy.ndarray, shape (n_dof, n_dof)
-        Dense for :class:`ModalDamping` (it fills the matrix); same storage as ``M`` for Rayleigh.
+        Dense (modal damping fills the matrix; Rayleigh damping of a sparse model is densified,
+        build ``alpha M + beta K`` directly to keep it sparse).
     """
     if isinstance(spec, RayleighDamping):
-        return spec.alpha * M + spec.beta * K  # type: ignore[no-any-return]
+        return np.asarray(dense(spec.alpha * M + spec.beta * K))
     if isinstance(spec, ModalDamping):
         Md, Kd = dense(M), dense(K)
         try:
@@ -142,7 +145,7 @@ def damping_matrix(M: Operator, K: Operator, spec: DampingSpec) -> FloatArray:
         zeta = spec.per_mode(Md.shape[0])
         MX = Md @ modes
         C = MX @ np.diag(2.0 * zeta * omega) @ MX.T
-        return 0.5 * (C + C.T)  # type: ignore[no-any-return]
+        return np.asarray(0.5 * (C + C.T))
     raise ValidationError(
         f"damping: expected ModalDamping or RayleighDamping, got {type(spec).__name__}"
     )

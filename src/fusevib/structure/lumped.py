@@ -118,7 +118,10 @@ def lumped_model(
     if GROUND in labels:
         raise ValidationError(f"masses: {GROUND!r} is reserved for the fixed ground")
     mass = np.array(
-        [as_scalar(masses[label], f"masses[{label!r}]", positive=True, unit="kg") for label in labels]
+        [
+            as_scalar(masses[label], f"masses[{label!r}]", positive=True, unit="kg")
+            for label in labels
+        ]
     )
     M = np.diag(mass)
     K = _assemble(labels, [(s.a, s.b, s.stiffness) for s in springs], "spring")
