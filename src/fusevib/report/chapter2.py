@@ -50,6 +50,49 @@ def comparison_row(
     }
 
 
+def _fuselage_time_case(
+    result: ChapterResult,
+    stem: Path,
+    t: np.ndarray,
+    *,
+    closed: np.ndarray,
+    simulated: np.ndarray,
+    simulated_label: str,
+    printed: np.ndarray,
+    printed_label: str,
+    title: str,
+    caption: str,
+) -> tuple[float, float]:
+    """Plot and save one fuselage time response; return the relative gaps to the closed form.
+
+    Returns ``(max|simulated - closed| / max|closed|, max|printed - closed| / max|closed|)``.
+    """
+    scale = float(np.max(np.abs(closed)))
+    fig = plots.time_comparison(
+        t,
+        [
+            ("fusevib closed form (modal superposition)", closed, "-"),
+            (simulated_label, simulated, "--"),
+            (f"{printed_label} as printed", printed, ":"),
+        ],
+        title=title,
+        ylabel="x2 (mm)",
+        scale=1e3,
+    )
+    png = stem.with_suffix(".png")
+    result.figures.append((png.name, caption, plots.save_png(fig, png)))
+    tag = printed_label.replace("thesis Eq. ", "x2_thesis_eq_").replace(".", "_")
+    write_columns_csv(
+        stem.with_suffix(".csv"),
+        ["time", "x2_closed_form", "x2_state_space", tag],
+        np.column_stack([t, closed, simulated, printed]),
+    )
+    return (
+        float(np.max(np.abs(simulated - closed)) / scale),
+        float(np.max(np.abs(printed - closed)) / scale),
+    )
+
+
 def run_chapter2(
     figures_dir: Path, *, quick: bool = False, progress: Callable[[str], None] = lambda _: None
 ) -> ChapterResult:
@@ -198,87 +241,51 @@ def run_chapter2(
             )
         )
     system = structural_state_space(model, preset.input_dofs)
-    sim_step = simulate(system, step.sample(t), dt=dt, hold=Hold.ZOH).outputs
-    thesis_step = thesis.eq_2_20_fuselage_step(t)
-    x2 = closed_step.channel("x2")
-    step_gap = float(np.max(np.abs(sim_step.channel("x2") - x2)) / np.max(np.abs(x2)))
-    thesis_step_gap = float(np.max(np.abs(thesis_step - x2)) / np.max(np.abs(x2)))
-    fig = plots.time_comparison(
+    step_gap, thesis_step_gap = _fuselage_time_case(
+        result,
+        figures_dir / "ch2_step_fuselage",
         t,
-        [
-            ("fusevib closed form (modal superposition)", x2, "-"),
-            ("fusevib exact state-space (ZOH)", sim_step.channel("x2"), "--"),
-            ("thesis Eq. 2.20 as printed", thesis_step, ":"),
-        ],
+        closed=closed_step.channel("x2"),
+        simulated=simulate(system, step.sample(t), dt=dt, hold=Hold.ZOH).outputs.channel("x2"),
+        simulated_label="fusevib exact state-space (ZOH)",
+        printed=thesis.eq_2_20_fuselage_step(t),
+        printed_label="thesis Eq. 2.20",
         title="Fuselage response to the step load (-5 N on wing 1, -10 N on wing 2)",
-        ylabel="x2 (mm)",
-        scale=1e3,
-    )
-    result.figures.append(
-        (
-            "ch2_step_fuselage.png",
-            "Fuselage step response (thesis Fig. 10).",
-            plots.save_png(fig, figures_dir / "ch2_step_fuselage.png"),
-        )
-    )
-    write_columns_csv(
-        figures_dir / "ch2_step_fuselage.csv",
-        ["time", "x2_closed_form", "x2_state_space", "x2_thesis_eq_2_20"],
-        np.column_stack([t, x2, sim_step.channel("x2"), thesis_step]),
+        caption="Fuselage step response (thesis Fig. 10).",
     )
 
     # --- Sine response (Eqs. 2.18, 2.22-2.23) -----------------------------------------------
-    closed_sine = closed_form_response(model, sine, t)
-    sim_sine = simulate(system, sine.sample(t), dt=dt, hold=Hold.FOH).outputs
-    thesis_sine = thesis.eq_2_23_fuselage_sine(t)
-    x2s = closed_sine.channel("x2")
-    sine_gap = float(np.max(np.abs(sim_sine.channel("x2") - x2s)) / np.max(np.abs(x2s)))
-    steady_amp = float(
-        np.abs(
-            frf_full(model, preset.input_dofs, [10.0 / (2 * np.pi)]).H[0, 1, :]
-            @ sine.forces.amplitudes
-        )
+    sine_gap, _ = _fuselage_time_case(
+        result,
+        figures_dir / "ch2_sine_fuselage",
+        t,
+        closed=closed_form_response(model, sine, t).channel("x2"),
+        simulated=simulate(system, sine.sample(t), dt=dt, hold=Hold.FOH).outputs.channel("x2"),
+        simulated_label="fusevib exact state-space (FOH)",
+        printed=thesis.eq_2_23_fuselage_sine(t),
+        printed_label="thesis Eq. 2.23",
+        title="Fuselage response to -5 sin(10 t) N on both wings",
+        caption="Fuselage sine response (thesis Fig. 11). The load is sin(10 t), i.e. 10 rad/s, "
+        "as in the thesis's equations.",
     )
-    text_reading = thesis_3dof(sine_reading=SineReading.TEXT)
-    steady_amp_10hz = float(
-        np.abs(
-            frf_full(model, preset.input_dofs, [10.0]).H[0, 1, :]
-            @ text_reading.load("sine").forces.amplitudes
-        )
-    )
+
+    def fuselage_amplitude(load: SineLoad) -> float:
+        H = frf_full(model, preset.input_dofs, [load.frequency_hz]).H[0, 1, :]
+        return float(np.abs(H @ load.forces.amplitudes))
+
+    steady_amp = fuselage_amplitude(sine)
+    text_sine = thesis_3dof(sine_reading=SineReading.TEXT).load("sine")
+    assert isinstance(text_sine, SineLoad)
+    steady_amp_10hz = fuselage_amplitude(text_sine)
     rows.append(
         comparison_row(
             "fuselage steady sine amplitude, sin(10 t) load (Eq. 2.23)",
-            3.1751e-4 - 2.6325e-7,
+            thesis.EQ_2_23_STEADY_AMPLITUDE_M,
             steady_amp,
             "m",
             "Eq. 2.23 multiplies a step response by sin(10 t); fusevib's value is "
             "the exact steady-state amplitude |H_x2(10 rad/s)| F",
         )
-    )
-    fig = plots.time_comparison(
-        t,
-        [
-            ("fusevib closed form (modal superposition)", x2s, "-"),
-            ("fusevib exact state-space (FOH)", sim_sine.channel("x2"), "--"),
-            ("thesis Eq. 2.23 as printed", thesis_sine, ":"),
-        ],
-        title="Fuselage response to -5 sin(10 t) N on both wings",
-        ylabel="x2 (mm)",
-        scale=1e3,
-    )
-    result.figures.append(
-        (
-            "ch2_sine_fuselage.png",
-            "Fuselage sine response (thesis Fig. 11). The "
-            "load is sin(10 t), i.e. 10 rad/s, as in the thesis's equations.",
-            plots.save_png(fig, figures_dir / "ch2_sine_fuselage.png"),
-        )
-    )
-    write_columns_csv(
-        figures_dir / "ch2_sine_fuselage.csv",
-        ["time", "x2_closed_form", "x2_state_space", "x2_thesis_eq_2_23"],
-        np.column_stack([t, x2s, sim_sine.channel("x2"), thesis_sine]),
     )
 
     # --- Eq. 2.26 state space and the FRF (Figs. 15-16) -------------------------------------

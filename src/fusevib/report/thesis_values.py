@@ -35,6 +35,9 @@ STEP_STEADY_STATE_M = (-3.449e-4, -4.3671e-4, -5.2889e-4)
 STEP_DECAY_RATES = (1.7271, 5.8275, 5.9984)
 STEP_DAMPED_FREQUENCIES = (34.499, 116.5511, 119.8178)
 
+# Eq. 2.23: amplitude of its fuselage sine response once the exponentials have decayed (m).
+EQ_2_23_STEADY_AMPLITUDE_M = 3.1751e-4 - 2.6325e-7
+
 
 def eq_2_20_fuselage_step(t: np.ndarray) -> np.ndarray:
     """The thesis's closed-form fuselage step response, Eq. 2.20, as printed (m)."""
