@@ -95,6 +95,32 @@ def test_simulate_methods_agree(tmp_path, capsys):
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(a).max())
 
 
+def test_sine_reading_text_is_10_hz(tmp_path, capsys):
+    target = tmp_path / "sine10.csv"
+    code, _, err = run(
+        [
+            "simulate",
+            "--load",
+            "sine",
+            "--sine-reading",
+            "text",
+            "--duration",
+            "4",
+            "--dt",
+            "0.001",
+            "--out",
+            str(target),
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    data = np.loadtxt(target, delimiter=",", skiprows=1)
+    steady = data[2000:, 2]  # fuselage, after the transients (time constants <= 0.58 s) decay
+    spectrum = np.abs(np.fft.rfft(steady))
+    frequencies = np.fft.rfftfreq(steady.size, d=0.001)
+    assert frequencies[np.argmax(spectrum)] == pytest.approx(10.0, abs=0.5)
+
+
 def test_frf_csv(tmp_path, capsys):
     target = tmp_path / "frf.csv"
     code, _, err = run(
@@ -148,6 +174,15 @@ def test_frf_csv(tmp_path, capsys):
         ),
         (["frf", "--n", "1", "--out", "{tmp}/x.csv"], "--n: expected between 2"),
         (["nosuchcommand"], "No such command"),
+        (
+            ["simulate", "--dt", "2", "--duration", "1", "--out", "{tmp}/x.csv"],
+            "--dt: expected a sample",
+        ),
+        (
+            ["simulate", "--damping-ratio", "1.5", "--out", "{tmp}/x.csv"],
+            "--damping-ratio: expected a ratio",
+        ),
+        (["modal", "--damping-ratio", "nan"], "--damping-ratio: expected a finite number"),
     ],
 )
 def test_usage_errors_one_line_exit_2_no_file(tmp_path, capsys, args, message):

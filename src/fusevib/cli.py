@@ -100,11 +100,13 @@ SineOption = Annotated[
 
 
 def _preset(name: str, damping_ratio: float, sine_reading: SineReadingOption) -> Any:
+    from fusevib.core.validation import as_scalar
     from fusevib.presets import SineReading, get_preset
 
-    return get_preset(
-        name, damping_ratio=damping_ratio, sine_reading=SineReading(sine_reading.value)
-    )
+    zeta = as_scalar(damping_ratio, "--damping-ratio", nonnegative=True)
+    if zeta >= 1.0:
+        raise FusevibError(f"--damping-ratio: expected a ratio in [0, 1), got {zeta}")
+    return get_preset(name, damping_ratio=zeta, sine_reading=SineReading(sine_reading.value))
 
 
 def _console() -> Console:
