@@ -12,7 +12,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
 import typer
@@ -20,6 +20,9 @@ from rich.console import Console
 from rich.table import Table
 
 from fusevib.core.exceptions import FusevibError, StageError
+
+if TYPE_CHECKING:
+    from fusevib.presets import Preset
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
@@ -99,7 +102,7 @@ SineOption = Annotated[
 ]
 
 
-def _preset(name: str, damping_ratio: float, sine_reading: SineReadingOption) -> Any:
+def _preset(name: str, damping_ratio: float, sine_reading: SineReadingOption) -> Preset:
     from fusevib.core.validation import as_scalar
     from fusevib.presets import SineReading, get_preset
 
