@@ -24,25 +24,22 @@ def test_step_static_limit_is_flexibility_times_force(preset):
     np.testing.assert_array_equal(response.values[0], 0.0)
 
 
-def test_step_closed_form_equals_exact_zoh_simulation(preset):
-    # A step is piecewise constant, so the ZOH discretisation is exact: agreement to round-off.
-    dt = 0.0005
-    t = dt * np.arange(10001)
-    load = preset.load("step")
+@pytest.mark.parametrize(
+    ("case", "hold", "dt", "tolerance"),
+    [
+        # A step is piecewise constant, so the ZOH discretisation is exact: round-off only.
+        ("step", Hold.ZOH, 0.0005, 1e-10),
+        # FOH is exact for piecewise-linear input; a sine leaves an O(dt^2) error.
+        ("sine", Hold.FOH, 1e-4, 1e-6),
+    ],
+)
+def test_closed_form_equals_exact_state_space_simulation(preset, case, hold, dt, tolerance):
+    t = dt * np.arange(round(5.0 / dt) + 1)
+    load = preset.load(case)
     closed = closed_form_response(preset.model, load, t).values
     system = structural_state_space(preset.model, preset.input_dofs)
-    simulated = simulate(system, load.sample(t), dt=dt, hold=Hold.ZOH).outputs.values
-    assert _relative_error(simulated, closed) < 1e-10
-
-
-def test_sine_closed_form_equals_foh_simulation(preset):
-    dt = 1e-4
-    t = dt * np.arange(50001)
-    load = preset.load("sine")
-    closed = closed_form_response(preset.model, load, t).values
-    system = structural_state_space(preset.model, preset.input_dofs)
-    simulated = simulate(system, load.sample(t), dt=dt, hold=Hold.FOH).outputs.values
-    assert _relative_error(simulated, closed) < 1e-6
+    simulated = simulate(system, load.sample(t), dt=dt, hold=hold).outputs.values
+    assert _relative_error(simulated, closed) < tolerance
 
 
 def test_foh_error_on_a_sine_is_second_order(preset):
