@@ -22,6 +22,7 @@ from rich.table import Table
 from fusevib.core.exceptions import FusevibError, StageError
 
 if TYPE_CHECKING:
+    from fusevib.core.signals import TimeSignals
     from fusevib.presets import Preset
 
 EXIT_USAGE = 2
@@ -295,6 +296,207 @@ def frf(
             header += [f"{output}/{source}_mag", f"{output}/{source}_phase_deg"]
             columns += [response.magnitude[:, i, j], response.phase_deg[:, i, j]]
     write_columns_csv(target, header, np.column_stack(columns))
+
+
+class IdentifyMethod(enum.StrEnum):
+    """Subspace weighting."""
+
+    moesp = "moesp"
+    n4sid = "n4sid"
+    cva = "cva"
+
+
+class RefineCriterion(enum.StrEnum):
+    """What ``--refine`` minimises."""
+
+    simulation = "simulation"
+    prediction = "prediction"
+
+
+DataArgument = Annotated[
+    Path,
+    typer.Argument(
+        help="CSV (header row, a 'time' column in s with uniform steps), NetCDF-3 or .mat file.",
+        show_default=False,
+    ),
+]
+ModelArgument = Annotated[
+    Path, typer.Argument(help="Model file written by 'fusevib identify' (.json or .mat).")
+]
+EstimateX0Option = Annotated[
+    bool,
+    typer.Option(
+        "--estimate-x0", help="Estimate the initial state on this record by least squares."
+    ),
+]
+
+
+def _read_data(path: Path) -> TimeSignals:
+    from fusevib.io.data import read_signals
+
+    return read_signals(path, name="DATA")
+
+
+def _order(text: str) -> int | None:
+    if text.strip().lower() == "auto":
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        raise FusevibError(
+            f"--order: expected a positive integer or 'auto', got {text!r}"
+        ) from None
+    if value < 1:
+        raise FusevibError(f"--order: expected a positive integer or 'auto', got {value}")
+    return value
+
+
+@app.command()
+def identify(
+    data: DataArgument,
+    input_names: Annotated[
+        str, typer.Option("--input", help="Input column names, comma-separated.")
+    ],
+    output_names: Annotated[
+        str, typer.Option("--output", help="Output column names, comma-separated.")
+    ],
+    out: Annotated[Path, typer.Option("--out", help="Model file to write (.json or .mat).")],
+    order: Annotated[
+        str, typer.Option("--order", help="Model order, or 'auto' (from the singular values).")
+    ] = "auto",
+    method: Annotated[
+        IdentifyMethod, typer.Option("--method", help="Subspace weighting.")
+    ] = IdentifyMethod.moesp,
+    horizon: Annotated[
+        int | None,
+        typer.Option("--horizon", help="Past and future horizon (samples); default: ARX + AIC."),
+    ] = None,
+    max_order: Annotated[
+        int, typer.Option("--max-order", help="Largest order 'auto' considers.")
+    ] = 20,
+    feedthrough: Annotated[
+        bool, typer.Option("--feedthrough", help="Estimate a direct input-output term D.")
+    ] = False,
+    refine: Annotated[
+        bool, typer.Option("--refine", help="Refine by prediction-error minimisation.")
+    ] = False,
+    criterion: Annotated[
+        RefineCriterion,
+        typer.Option("--criterion", help="What --refine minimises."),
+    ] = RefineCriterion.simulation,
+    json_output: Annotated[
+        bool, typer.Option("--json", help="Print a JSON summary instead of a table.")
+    ] = False,
+) -> None:
+    """Identify a discrete-time state-space model (subspace, innovation form) from data.
+
+    Example: fusevib identify data.csv --input F1,F2 --output z --order auto --out model.json
+    """
+    from fusevib.identification.pem import Criterion
+    from fusevib.identification.subspace import SubspaceMethod
+    from fusevib.identification.workflow import identify_signals, parse_names
+    from fusevib.io import check_writable
+    from fusevib.io.models import model_to_dict, write_model
+
+    target = check_writable(out, "--out")
+    if target.suffix.lower() not in (".json", ".mat"):
+        raise FusevibError(f"--out: expected a .json or .mat file name, got {target.name!r}")
+    inputs = parse_names(input_names, "--input")
+    outputs = parse_names(output_names, "--output")
+    chosen_order = _order(order)
+    if horizon is not None and horizon < 1:
+        raise FusevibError(f"--horizon: expected a positive integer, got {horizon}")
+    if max_order < 1:
+        raise FusevibError(f"--max-order: expected a positive integer, got {max_order}")
+    signals = _read_data(data)
+    result = identify_signals(
+        signals,
+        inputs,
+        outputs,
+        order=chosen_order,
+        method=SubspaceMethod(method.value),
+        horizon=horizon,
+        max_order=max_order,
+        feedthrough=feedthrough,
+        refine_criterion=Criterion(criterion.value) if refine else None,
+        source=data.name,
+    )
+    write_model(target, result.stored)
+    summary = model_to_dict(result.stored)["provenance"]
+    if json_output:
+        typer.echo(json.dumps(summary, indent=1))
+        return
+    table = Table(title=f"identified model -> {target}")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_row("order", str(summary["order"]))
+    table.add_row(
+        "horizon (past, future)", f"{summary['horizon']['past']}, {summary['horizon']['future']}"
+    )
+    for name, value in summary["fit_percent_estimation"].items():
+        table.add_row(f"fit % on estimation data: {name}", f"{value:.2f}")
+    _console().print(table)
+
+
+@app.command()
+def compare(
+    model: ModelArgument,
+    data: DataArgument,
+    estimate_x0: EstimateX0Option = False,
+    steps: Annotated[
+        int | None,
+        typer.Option("--steps", help="k-step-ahead prediction instead of simulation (samples)."),
+    ] = None,
+    json_output: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """NRMSE fit (%) of a model's simulation on data, per output (as MATLAB's compare).
+
+    Simulation starts from the model's x0 (zero if none) unless --estimate-x0 is given.
+
+    Example: fusevib compare model.json validation.csv --json
+    """
+    from fusevib.identification.workflow import compare_signals
+    from fusevib.io.models import read_model
+
+    if steps is not None and steps < 1:
+        raise FusevibError(f"--steps: expected a positive integer, got {steps}")
+    stored = read_model(model)
+    signals = _read_data(data)
+    result = compare_signals(
+        stored, signals, estimate_x0=estimate_x0, steps=steps, source=data.name
+    )
+    if json_output:
+        typer.echo(json.dumps({"fit_percent": result.fit_percent}))
+        return
+    table = Table(title=f"fit % of {model.name} on {data.name}")
+    table.add_column("output")
+    table.add_column("fit %", justify="right")
+    for name, value in result.fit_percent.items():
+        table.add_row(name, f"{value:.2f}")
+    _console().print(table)
+
+
+@app.command()
+def predict(
+    model: ModelArgument,
+    data: DataArgument,
+    out: Annotated[Path, typer.Option("--out", help="CSV file for the simulated outputs.")],
+    estimate_x0: EstimateX0Option = False,
+) -> None:
+    """Simulate a model on the inputs in DATA and write its outputs (CSV with a time column).
+
+    Example: fusevib predict model.json flight.csv --out predicted.csv
+    """
+    from fusevib.identification.workflow import predict_signals
+    from fusevib.io import check_writable, write_signals_csv
+    from fusevib.io.models import read_model
+
+    target = check_writable(out, "--out")
+    stored = read_model(model)
+    signals = _read_data(data)
+    write_signals_csv(
+        target, predict_signals(stored, signals, estimate_x0=estimate_x0, source=data.name)
+    )
 
 
 @app.command()

@@ -27,3 +27,7 @@ class ModelError(FusevibError, ValueError):
 
 class StageError(FusevibError, RuntimeError):
     """A stage of a multi-stage run (``fusevib reproduce``) failed; the message names the stage."""
+
+
+class NotFittedError(FusevibError, ValueError, AttributeError):
+    """An estimator was used before ``fit`` (as scikit-learn's ``NotFittedError``)."""

@@ -1,0 +1,350 @@
+"""``SubspaceID``: the subspace identification engine behind a scikit-learn-style estimator.
+
+Example
+-------
+>>> est = SubspaceID(order="auto", method=SubspaceMethod.MOESP).fit(u, y, dt=1e-3)  # doctest: +SKIP
+>>> est.model_.poles(), est.singular_values_                                        # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from typing import Any, Literal
+
+import numpy as np
+
+from fusevib.core.exceptions import NotFittedError, ValidationError
+from fusevib.core.statespace import StateSpaceModel
+from fusevib.core.validation import ArrayInput, FloatArray, as_scalar
+from fusevib.identification.experiments import Experiments, as_experiments
+from fusevib.identification.metrics import fit_percent
+from fusevib.identification.simulation import simulate_model
+from fusevib.identification.subspace import (
+    Projection,
+    SubspaceEstimate,
+    SubspaceMethod,
+    order_from_singular_values,
+    project,
+    realise,
+)
+
+
+class OrderCriterion(enum.Enum):
+    """How ``order="auto"`` picks the model order."""
+
+    #: Canonical correlations above the noise floor (fast; one realisation).
+    SINGULAR_VALUES = "singular-values"
+    #: The smallest order whose simulation fit on held-out data is within
+    #: ``VALIDATION_TOLERANCE_PERCENT`` of the best order's (one realisation per order).
+    VALIDATION = "validation"
+
+
+#: Fit (percentage points) an order may lose against the best one and still be preferred for
+#: being smaller, under ``OrderCriterion.VALIDATION``.
+VALIDATION_TOLERANCE_PERCENT = 0.5
+#: Share of a single record held out for ``OrderCriterion.VALIDATION``.
+HOLDOUT_FRACTION = 0.25
+
+
+def _enum(value: Any, kind: type[enum.Enum], name: str) -> Any:
+    if isinstance(value, kind):
+        return value
+    try:
+        return kind(value)
+    except ValueError:
+        allowed = ", ".join(repr(v.value) for v in kind)
+        raise ValidationError(f"{name}: expected one of {allowed}, got {value!r}") from None
+
+
+def _positive_int(value: Any, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        raise ValidationError(f"{name}: expected a positive integer, got {value!r}")
+    return int(value)
+
+
+class SubspaceID:
+    """Subspace identification of a discrete-time innovation-form state-space model.
+
+    Parameters (keyword-only)
+    -------------------------
+    order : int or "auto", default "auto"
+        Model order, or chosen automatically (see ``order_criterion``).
+    method : SubspaceMethod or str, default MOESP
+        ``moesp`` (PO-MOESP), ``n4sid`` or ``cva`` weighting.
+    horizon : int, (int, int) or None, default None
+        Past and future horizons in samples (block rows); one int sets both. ``None`` picks
+        them from the ARX model with the smallest AIC.
+    max_order : int, default 20
+        Largest order ``order="auto"`` considers.
+    feedthrough : bool, default False
+        Estimate ``D`` (a direct input-to-output term). Structural displacement outputs under
+        force inputs have none.
+    noise_model : bool, default True
+        Estimate the innovation gain ``K`` (needed for k-step prediction).
+    estimate_x0 : bool, default True
+        Estimate each training experiment's initial state (stored in ``x0_``).
+    stable : bool, default True
+        Reflect any unstable identified pole into the unit circle, with a ``StabilityWarning``.
+    order_criterion : OrderCriterion or str, default SINGULAR_VALUES
+        Rule for ``order="auto"``.
+
+    Attributes
+    ----------
+    model_ : StateSpaceModel
+        Identified model in the data's units (inputs, outputs, ``dt``).
+    order_ : int
+    horizon_ : tuple of int
+        (past, future).
+    singular_values_ : ndarray
+        Singular values of the weighted projection; plot them to judge the order.
+    canonical_correlations_ : ndarray
+        CVA canonical correlations (0..1) between future outputs and the past.
+    arx_aic_ : ndarray or None
+        AIC of ARX orders 1.. when the horizon was chosen automatically.
+    x0_ : list of ndarray
+        Initial state of each training experiment.
+    fit_percent_ : dict of str to float
+        Simulation fit (%) on the training data (first experiment), with ``x0_``.
+    validation_fit_percent_ : dict of int to float or None
+        Mean held-out fit per candidate order, under ``OrderCriterion.VALIDATION``.
+    """
+
+    def __init__(
+        self,
+        *,
+        order: int | Literal["auto"] = "auto",
+        method: SubspaceMethod | str = SubspaceMethod.MOESP,
+        horizon: int | tuple[int, int] | None = None,
+        max_order: int = 20,
+        feedthrough: bool = False,
+        noise_model: bool = True,
+        estimate_x0: bool = True,
+        stable: bool = True,
+        order_criterion: OrderCriterion | str = OrderCriterion.SINGULAR_VALUES,
+    ) -> None:
+        self.order = order
+        self.method = method
+        self.horizon = horizon
+        self.max_order = max_order
+        self.feedthrough = feedthrough
+        self.noise_model = noise_model
+        self.estimate_x0 = estimate_x0
+        self.stable = stable
+        self.order_criterion = order_criterion
+
+    # -------------------------------------------------------------- parameters
+    def get_params(self) -> dict[str, Any]:
+        """The constructor parameters (as scikit-learn's ``get_params``)."""
+        return {
+            name: getattr(self, name)
+            for name in (
+                "order",
+                "method",
+                "horizon",
+                "max_order",
+                "feedthrough",
+                "noise_model",
+                "estimate_x0",
+                "stable",
+                "order_criterion",
+            )
+        }
+
+    def _checked(
+        self,
+    ) -> tuple[int | None, SubspaceMethod, int | None, int | None, int, OrderCriterion]:
+        order = None if self.order == "auto" else _positive_int(self.order, "order")
+        method = _enum(self.method, SubspaceMethod, "method")
+        criterion = _enum(self.order_criterion, OrderCriterion, "order_criterion")
+        max_order = _positive_int(self.max_order, "max_order")
+        if self.horizon is None:
+            past = future = None
+        elif isinstance(self.horizon, tuple | list):
+            if len(self.horizon) != 2:
+                raise ValidationError(
+                    f"horizon: expected an int or (past, future), got {self.horizon!r}"
+                )
+            past = _positive_int(self.horizon[0], "horizon (past)")
+            future = _positive_int(self.horizon[1], "horizon (future)")
+        else:
+            past = future = _positive_int(self.horizon, "horizon")
+        for flag in ("feedthrough", "noise_model", "estimate_x0", "stable"):
+            if not isinstance(getattr(self, flag), bool | np.bool_):
+                raise ValidationError(
+                    f"{flag}: expected True or False, got {getattr(self, flag)!r}"
+                )
+        return order, method, past, future, (order or max_order), criterion
+
+    # --------------------------------------------------------------------- fit
+    def fit(
+        self,
+        u: ArrayInput | Sequence[ArrayInput],
+        y: ArrayInput | Sequence[ArrayInput],
+        *,
+        dt: float,
+        input_names: Sequence[str] = (),
+        output_names: Sequence[str] = (),
+        input_units: Sequence[str] = (),
+        output_units: Sequence[str] = (),
+    ) -> SubspaceID:
+        """Identify a model from one experiment or several.
+
+        Parameters
+        ----------
+        u : array_like (n_samples, n_inputs), or a list of them (one per experiment)
+            Inputs.
+        y : array_like (n_samples, n_outputs), or a list of them
+            Outputs.
+        dt : float
+            Sample time (s).
+        input_names, output_names, input_units, output_units : sequence of str, optional
+            Carried into ``model_``.
+
+        Returns
+        -------
+        self
+        """
+        order, method, past, future, largest, criterion = self._checked()
+        step = as_scalar(dt, "dt", positive=True, unit="s")
+        data = as_experiments(u, y, input_names=input_names, output_names=output_names)
+        validation: dict[int, float] | None = None
+        if order is None and criterion is OrderCriterion.VALIDATION:
+            order, validation = self._order_by_validation(data, method, past, future, largest)
+        projection = project(
+            data,
+            method=method,
+            past=past,
+            future=future,
+            max_order=largest,
+            feedthrough=self.feedthrough,
+        )
+        if order is None:
+            order = order_from_singular_values(
+                projection.canonical_correlations,
+                projection.n_columns,
+                projection.past * (data.n_inputs + data.n_outputs),
+                largest,
+            )
+        estimate = self._realise(data, projection, order)
+        self.model_ = _physical_model(
+            estimate, data, step, input_names, output_names, input_units, output_units
+        )
+        self.order_ = estimate.order
+        self.horizon_ = (estimate.past, estimate.future)
+        self.singular_values_ = estimate.singular_values
+        self.canonical_correlations_ = estimate.canonical_correlations
+        self.arx_aic_ = estimate.arx_aic
+        self.x0_ = estimate.x0
+        self.validation_fit_percent_ = validation
+        self.method_ = method
+        u0 = data.u[0] * data.u_scale
+        y0 = data.y[0] * data.y_scale
+        y_hat, _ = simulate_model(self.model_, u0, estimate.x0[0])
+        self.fit_percent_ = dict(
+            zip(self.model_.output_names, map(float, fit_percent(y0, y_hat)), strict=True)
+        )
+        return self
+
+    def _realise(self, data: Experiments, projection: Projection, order: int) -> SubspaceEstimate:
+        return realise(
+            data,
+            projection,
+            order,
+            feedthrough=self.feedthrough,
+            noise_model=self.noise_model,
+            estimate_x0=self.estimate_x0,
+            stable=self.stable,
+        )
+
+    def _order_by_validation(
+        self,
+        data: Experiments,
+        method: SubspaceMethod,
+        past: int | None,
+        future: int | None,
+        largest: int,
+    ) -> tuple[int, dict[int, float]]:
+        train, held_u, held_y = _split(data)
+        projection = project(
+            train,
+            method=method,
+            past=past,
+            future=future,
+            max_order=largest,
+            feedthrough=self.feedthrough,
+        )
+        fits: dict[int, float] = {}
+        for candidate in range(1, largest + 1):
+            est = realise(
+                train,
+                projection,
+                candidate,
+                feedthrough=self.feedthrough,
+                noise_model=False,
+                estimate_x0=True,
+                stable=True,
+            )
+            model = StateSpaceModel(est.A, est.B, est.C, est.D, dt=1.0)
+            from fusevib.identification.initial_state import estimate_initial_state
+
+            x0 = estimate_initial_state(model, held_u, held_y)
+            y_hat, _ = simulate_model(model, held_u, x0)
+            fits[candidate] = float(np.mean(fit_percent(held_y, y_hat)))
+        best = max(fits.values())
+        chosen = min(k for k, v in fits.items() if v >= best - VALIDATION_TOLERANCE_PERCENT)
+        return chosen, fits
+
+    # ----------------------------------------------------------------- use
+    def _fitted(self) -> StateSpaceModel:
+        if not hasattr(self, "model_"):
+            raise NotFittedError(
+                "This SubspaceID instance is not fitted yet; call fit(u, y, dt=...) first"
+            )
+        return self.model_
+
+    def predict(self, u: ArrayInput, *, x0: ArrayInput | None = None) -> FloatArray:
+        """Simulated outputs for inputs ``u`` (n_samples, n_inputs), from ``x0`` (default 0)."""
+        y_hat, _ = simulate_model(self._fitted(), u, x0)
+        return y_hat
+
+    def score(self, u: ArrayInput, y: ArrayInput) -> float:
+        """Mean simulation fit (%) over the outputs, from zero initial state."""
+        return float(np.mean(fit_percent(y, self.predict(u))))
+
+
+def _split(data: Experiments) -> tuple[Experiments, FloatArray, FloatArray]:
+    """Training part and held-out record (the last experiment, or the last quarter of one)."""
+    if data.n_experiments > 1:
+        train = Experiments(data.u[:-1], data.y[:-1], data.u_scale, data.y_scale)
+        return train, data.u[-1], data.y[-1]
+    n = data.n_samples[0]
+    cut = round(n * (1.0 - HOLDOUT_FRACTION))
+    train = Experiments((data.u[0][:cut],), (data.y[0][:cut],), data.u_scale, data.y_scale)
+    return train, data.u[0][cut:], data.y[0][cut:]
+
+
+def _physical_model(
+    estimate: SubspaceEstimate,
+    data: Experiments,
+    dt: float,
+    input_names: Sequence[str],
+    output_names: Sequence[str],
+    input_units: Sequence[str],
+    output_units: Sequence[str],
+) -> StateSpaceModel:
+    """Undo the channel scaling: u = su * u~, y = sy * y~, e = sy * e~."""
+    su, sy = data.u_scale, data.y_scale
+    K = None if estimate.K is None else estimate.K / sy[None, :]
+    return StateSpaceModel(
+        A=estimate.A,
+        B=estimate.B / su[None, :],
+        C=estimate.C * sy[:, None],
+        D=estimate.D * sy[:, None] / su[None, :],
+        K=K,
+        dt=dt,
+        input_names=tuple(input_names),
+        output_names=tuple(output_names),
+        input_units=tuple(input_units),
+        output_units=tuple(output_units),
+    )

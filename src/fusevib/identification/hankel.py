@@ -1,0 +1,65 @@
+"""Gram matrices of block-Hankel data matrices, built from the data's shift structure.
+
+Subspace identification works with the block-Hankel matrix of the stacked signal
+``z[k] = [u[k]; y[k]]`` (``c`` channels, ``n_blocks`` block rows, ``n_cols`` columns)::
+
+    H = [ z[0]          z[1]        ...  z[n_cols-1]          ]
+        [ z[1]          z[2]        ...  z[n_cols]            ]
+        [ ...                                                  ]
+        [ z[n_blocks-1] ...              z[N-1]               ]
+
+Everything the algorithms need is the lower-triangular factor ``L`` of ``H = L Q`` (the LQ
+decomposition), and ``L L^T = H H^T``. Forming ``H`` (``n_blocks c`` by ``N``) and factorising it
+costs ``O(N (n_blocks c)^2)`` flops and ``O(N n_blocks c)`` memory. The Gram ``H H^T`` has a
+structure that makes this unnecessary: block ``(i, j)`` is a sum of lagged products, and block
+``(i+1, j+1)`` differs from block ``(i, j)`` only by one product added at the end of the window
+and one removed at its start. So the first block row (``n_blocks`` lagged products,
+``O(N n_blocks c^2)`` flops) and cumulative edge corrections give the whole Gram, with memory
+that does not grow with ``N`` beyond the data itself.
+
+No library provides this (SIPPY and nfoursid both factorise ``H`` itself), which is why it is
+written here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fusevib.core.validation import FloatArray
+
+
+def hankel_gram(z: FloatArray, n_blocks: int) -> FloatArray:
+    """Gram ``H H^T`` of the block-Hankel matrix of ``z`` with ``n_blocks`` block rows.
+
+    Parameters
+    ----------
+    z : ndarray, shape (n_samples, n_channels)
+        Signals, time first.
+    n_blocks : int
+        Number of block rows of ``H``. Needs ``n_blocks <= n_samples``.
+
+    Returns
+    -------
+    ndarray, shape (n_blocks * n_channels, n_blocks * n_channels)
+        Symmetric positive semi-definite Gram; row ``i * n_channels + c`` of ``H`` is channel ``c``
+        delayed by ``i`` samples.
+    """
+    n_samples, c = z.shape
+    n_cols = n_samples - n_blocks + 1
+    if n_cols < 1:
+        raise ValueError(f"n_blocks: expected at most {n_samples}, got {n_blocks}")
+    blocks = np.empty((n_blocks, n_blocks, c, c))
+    head = z[:n_cols]
+    for lag in range(n_blocks):
+        first = head.T @ z[lag : lag + n_cols]
+        blocks[0, lag] = first
+        steps = n_blocks - 1 - lag
+        if steps:
+            t = np.arange(steps)
+            added = np.einsum("ta,tb->tab", z[t + n_cols], z[t + lag + n_cols])
+            removed = np.einsum("ta,tb->tab", z[t], z[t + lag])
+            blocks[t + 1, t + 1 + lag] = first + np.cumsum(added - removed, axis=0)
+        for i in range(steps + 1):
+            blocks[i + lag, i] = blocks[i, i + lag].T
+    gram: FloatArray = blocks.transpose(0, 2, 1, 3).reshape(n_blocks * c, n_blocks * c)
+    return gram

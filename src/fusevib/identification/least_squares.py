@@ -1,0 +1,196 @@
+"""Output-error least squares for ``B``, ``D`` and the initial states, given ``A`` and ``C``.
+
+With ``A`` and ``C`` fixed, the simulated output
+``y[k] = C A^k x0 + sum_l C A^(k-1-l) B u[l] + D u[k]`` is linear in ``B``, ``D`` and ``x0``, so
+the ``B``, ``D``, ``x0`` minimising the simulation error ``sum ||y - yhat||^2`` solve one linear
+least-squares problem (the estimate MATLAB's n4sid makes with ``Focus='simulation'``).
+
+Its regressors are the inputs filtered by the modes of ``A``. In modal coordinates
+(``A = V diag(lambda) V^-1``) each mode ``q`` is a first-order filter ``1 / (z - lambda_q)``;
+a complex pair needs one complex filter, i.e. two real signals. So ``n`` real signals per input
+span every regressor, and the normal equations are assembled from their Gram
+(``O(N (n m)^2)`` flops) rather than from the ``(N p) x (n m + p m)`` regression matrix, whose
+size would grow with the number of outputs too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from fusevib.core.exceptions import ModelError, ValidationError
+from fusevib.core.validation import FloatArray
+from fusevib.identification.simulation import MODAL_CONDITION_LIMIT
+
+
+@dataclass(frozen=True)
+class ModalFilters:
+    """The modes of ``A`` and the real coefficients that map filtered signals to regressors.
+
+    Attributes
+    ----------
+    poles : ndarray, shape (n_signals,)
+        One pole per real mode and one per complex pair (the one with positive imaginary part,
+        listed twice: its real and imaginary signal).
+    imaginary : ndarray of bool, shape (n_signals,)
+        True where the signal is the imaginary part of the pair's complex filter output.
+    T : ndarray, shape (n_outputs, n_signals, n_states)
+        Regressor of ``B[r, i]`` on output ``j``: ``sum_s T[j, s, r] * signal[s, i]``.
+    """
+
+    poles: np.ndarray
+    imaginary: np.ndarray
+    T: FloatArray
+
+    @classmethod
+    def from_matrices(cls, A: FloatArray, C: FloatArray) -> ModalFilters:
+        eigenvalues, V = np.linalg.eig(A)
+        if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+            raise ModelError(
+                "A: its eigenvectors are nearly dependent (repeated poles); "
+                "choose another order or horizon"
+            )
+        W = np.linalg.inv(V)
+        CV = C @ V
+        poles, imaginary, rows = [], [], []
+        used = np.zeros(eigenvalues.size, dtype=bool)
+        for q, lam in enumerate(eigenvalues):
+            if used[q]:
+                continue
+            used[q] = True
+            # a[j, r] = (C V)[j, q] (V^-1)[q, r]: the mode's share of C (zI - A)^-1 e_r.
+            a = np.outer(CV[:, q], W[q])
+            if abs(lam.imag) <= 1e-12 * max(1.0, abs(lam)):
+                poles.append(lam.real)
+                imaginary.append(False)
+                rows.append(a.real)
+                continue
+            partner = int(np.argmin(np.where(used, np.inf, np.abs(eigenvalues - np.conj(lam)))))
+            used[partner] = True
+            if lam.imag < 0:
+                lam, a = np.conj(lam), np.conj(a)
+            # mode + conjugate = 2 Re(a * psi) = 2 (Re a) Re psi - 2 (Im a) Im psi.
+            poles += [lam, lam]
+            imaginary += [False, True]
+            rows += [2.0 * a.real, -2.0 * a.imag]
+        T: FloatArray = np.stack(rows, axis=1)  # (p, n_signals, n)
+        return cls(poles=np.asarray(poles), imaginary=np.asarray(imaginary), T=T)
+
+    def signals(self, u: FloatArray) -> FloatArray:
+        """Inputs filtered by each mode: shape (n_samples, n_signals, n_inputs).
+
+        ``psi_q[k] = sum_{l < k} lambda_q^(k-1-l) u[l]``.
+        """
+        out = np.empty((u.shape[0], self.poles.size, u.shape[1]))
+        s = 0
+        while s < self.poles.size:
+            lam = self.poles[s]
+            if s + 1 < self.poles.size and self.imaginary[s + 1]:
+                psi = scipy.signal.lfilter([0.0, 1.0], [1.0, -lam], u.astype(complex), axis=0)
+                out[:, s], out[:, s + 1] = psi.real, psi.imag
+                s += 2
+            else:
+                out[:, s] = scipy.signal.lfilter([0.0, 1.0], [1.0, -lam.real], u, axis=0)
+                s += 1
+        return out
+
+    def free_response(self, n_samples: int) -> FloatArray:
+        """``lambda_q^k`` for ``k = 0 .. n_samples-1``: shape (n_samples, n_signals, 1)."""
+        k = np.arange(n_samples)[:, None]
+        powers = np.power(self.poles[None, :].astype(complex), k)
+        values: FloatArray = np.where(self.imaginary[None, :], powers.imag, powers.real)
+        return values[:, :, None]
+
+
+def fit_b_d_x0(
+    A: FloatArray,
+    C: FloatArray,
+    u: tuple[FloatArray, ...],
+    y: tuple[FloatArray, ...],
+    *,
+    feedthrough: bool,
+    estimate_x0: bool,
+) -> tuple[FloatArray, FloatArray, list[FloatArray]]:
+    """Least-squares ``B``, ``D`` and one ``x0`` per experiment, given ``A`` and ``C``.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        State matrix (fixed).
+    C : ndarray, shape (p, n)
+        Output matrix (fixed).
+    u, y : tuple of ndarray, shapes (N_e, m) and (N_e, p)
+        Experiments.
+    feedthrough : bool
+        Estimate ``D``; otherwise ``D = 0``.
+    estimate_x0 : bool
+        Estimate each experiment's initial state; otherwise it is zero.
+
+    Returns
+    -------
+    B : ndarray, shape (n, m)
+    D : ndarray, shape (p, m)
+    x0 : list of ndarray, shape (n,) each
+    """
+    n, m, p = A.shape[0], u[0].shape[1], C.shape[0]
+    filters = ModalFilters.from_matrices(A, C)
+    n_exp = len(u)
+    extra = n_exp if estimate_x0 else 0
+    m_ext = m + extra  # the initial states act as extra inputs (an impulse just before k = 0)
+    n_sig = filters.poles.size
+    P = np.zeros((n_sig * m_ext, n_sig * m_ext))
+    SY = np.zeros((n_sig * m_ext, p))
+    SU = np.zeros((n_sig * m_ext, m))
+    UU = np.zeros((m, m))
+    UY = np.zeros((m, p))
+    for e, (ue, ye) in enumerate(zip(u, y, strict=True)):
+        S = np.zeros((ue.shape[0], n_sig, m_ext))
+        S[:, :, :m] = filters.signals(ue)
+        if estimate_x0:
+            S[:, :, m + e : m + e + 1] = filters.free_response(ue.shape[0])
+        flat = S.reshape(ue.shape[0], n_sig * m_ext)
+        P += flat.T @ flat
+        SY += flat.T @ ye
+        SU += flat.T @ ue
+        UU += ue.T @ ue
+        UY += ue.T @ ye
+    T = filters.T  # (p, s, r)
+    P4 = P.reshape(n_sig, m_ext, n_sig, m_ext)
+    normal_bb = np.einsum("jsr,sitk,jtR->riRk", T, P4, T, optimize=True).reshape(
+        n * m_ext, n * m_ext
+    )
+    rhs_b = np.einsum("jsr,sij->ri", T, SY.reshape(n_sig, m_ext, p), optimize=True).ravel()
+    if feedthrough:
+        cross = np.einsum("jsr,sik->rijk", T, SU.reshape(n_sig, m_ext, m), optimize=True)
+        cross = cross.reshape(n * m_ext, p * m)
+        normal_dd = np.kron(np.eye(p), UU)
+        normal = np.block([[normal_bb, cross], [cross.T, normal_dd]])
+        rhs = np.concatenate([rhs_b, UY.T.ravel()])
+    else:
+        normal, rhs = normal_bb, rhs_b
+    theta = _solve_normal(normal, rhs)
+    B_ext = theta[: n * m_ext].reshape(n, m_ext)
+    D = theta[n * m_ext :].reshape(p, m) if feedthrough else np.zeros((p, m))
+    x0 = [B_ext[:, m + e].copy() for e in range(n_exp)] if estimate_x0 else [np.zeros(n)] * n_exp
+    return B_ext[:, :m].copy(), D, x0
+
+
+def _solve_normal(normal: FloatArray, rhs: FloatArray) -> FloatArray:
+    """Solve symmetric positive semi-definite normal equations, scaled for conditioning."""
+    diag = np.sqrt(np.clip(np.diag(normal), 0.0, None))
+    if np.any(diag == 0.0):
+        raise ValidationError(
+            "data: some parameters have no effect on the outputs (an input or mode is never "
+            "excited); the data are singular for this model"
+        )
+    scaled = normal / np.outer(diag, diag)
+    try:
+        factor = scipy.linalg.cho_factor(scaled, lower=True)
+        solution = scipy.linalg.cho_solve(factor, rhs / diag)
+    except np.linalg.LinAlgError:
+        solution = scipy.linalg.lstsq(scaled, rhs / diag)[0]
+    result: FloatArray = solution / diag
+    return result

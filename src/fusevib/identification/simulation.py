@@ -1,0 +1,154 @@
+"""Fast simulation and k-step-ahead prediction of discrete-time state-space models.
+
+The state recursion ``x[k+1] = A x[k] + g[k]`` is run in the modal coordinates of ``A``
+(``A = V diag(lambda) V^-1``), where it splits into ``n`` first-order recursions that
+``scipy.signal.lfilter`` runs in compiled code. This is tens of times faster than a Python loop
+over samples (``scipy.signal.dlsim``) and exact to rounding. A defective or nearly defective
+``A`` (eigenvector matrix condition number above 1e8) falls back to the plain loop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.signal
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.statespace import StateSpaceModel
+from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+
+#: Above this eigenvector condition number the modal recursion is not trusted.
+MODAL_CONDITION_LIMIT = 1e8
+
+
+def propagate(A: FloatArray, forcing: FloatArray, x0: FloatArray | None = None) -> FloatArray:
+    """States of ``x[k+1] = A x[k] + forcing[k]`` for ``k = 0 .. N-1``.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        State matrix.
+    forcing : ndarray, shape (N, n)
+        Per-sample input to the states (``B u[k]`` or ``B u[k] + K y[k]``).
+    x0 : ndarray, shape (n,), optional
+        Initial state; zero by default.
+
+    Returns
+    -------
+    ndarray, shape (N, n)
+        ``x[0] = x0``, ``x[1]``, ..., ``x[N-1]``.
+    """
+    n = A.shape[0]
+    x0 = np.zeros(n) if x0 is None else x0
+    if n == 0:
+        return np.zeros((forcing.shape[0], 0))
+    eigenvalues, V = np.linalg.eig(A)
+    if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+        return _propagate_loop(A, forcing, x0)
+    modal_forcing = np.linalg.solve(V, forcing.T.astype(complex)).T
+    xi0 = np.linalg.solve(V, x0.astype(complex))
+    xi = np.empty_like(modal_forcing)
+    for r, lam in enumerate(eigenvalues):
+        xi[:, r] = scipy.signal.lfilter(
+            [0.0, 1.0], [1.0, -lam], modal_forcing[:, r], zi=np.array([xi0[r]])
+        )[0]
+    states: FloatArray = (xi @ V.T).real
+    return states
+
+
+def _propagate_loop(A: FloatArray, forcing: FloatArray, x0: FloatArray) -> FloatArray:
+    states = np.empty((forcing.shape[0], A.shape[0]))
+    x = x0.astype(float)
+    for k in range(forcing.shape[0]):
+        states[k] = x
+        x = A @ x + forcing[k]
+    return states
+
+
+def _discrete(model: StateSpaceModel) -> None:
+    if model.dt is None:
+        raise ValidationError("model: expected a discrete-time model (dt set), got continuous time")
+
+
+def simulate_model(
+    model: StateSpaceModel, u: ArrayInput, x0: ArrayInput | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Simulate a discrete-time model (innovations set to zero).
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Discrete-time model.
+    u : array_like, shape (n_samples, n_inputs)
+        Inputs, in the model's input units.
+    x0 : array_like, shape (n_states,), optional
+        Initial state; zero by default.
+
+    Returns
+    -------
+    y : ndarray, shape (n_samples, n_outputs)
+        Simulated outputs.
+    x : ndarray, shape (n_samples, n_states)
+        State trajectory.
+    """
+    _discrete(model)
+    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
+    start = None if x0 is None else as_vector(x0, "x0", length=model.n_states)
+    x = propagate(model.A, u_arr @ model.B.T, start)
+    y: FloatArray = x @ model.C.T + u_arr @ model.D.T
+    return y, x
+
+
+def predict_model(
+    model: StateSpaceModel,
+    u: ArrayInput,
+    y: ArrayInput,
+    steps: int,
+    x0: ArrayInput | None = None,
+) -> FloatArray:
+    """``steps``-ahead prediction of the outputs with the innovation-form predictor.
+
+    ``yhat[t]`` uses inputs up to ``t`` and measured outputs up to ``t - steps``. With
+    ``steps = 1`` this is the Kalman one-step predictor
+    ``x[k+1] = (A - K C) x[k] + (B - K D) u[k] + K y[k]``; for larger ``steps`` the predicted
+    state is propagated ``steps - 1`` samples further by the model alone. A model without ``K``
+    has no predictor: its prediction is its simulation.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Discrete-time model.
+    u : array_like, shape (n_samples, n_inputs)
+        Inputs.
+    y : array_like, shape (n_samples, n_outputs)
+        Measured outputs.
+    steps : int
+        Prediction horizon in samples, at least 1.
+    x0 : array_like, shape (n_states,), optional
+        Initial state of both the simulation and the predictor.
+
+    Returns
+    -------
+    ndarray, shape (n_samples, n_outputs)
+    """
+    _discrete(model)
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise ValidationError(f"steps: expected an integer >= 1, got {steps!r}")
+    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
+    y_arr = as_signal_array(y, "y", n_channels=model.n_outputs)
+    if y_arr.shape[0] != u_arr.shape[0]:
+        raise ValidationError(
+            f"y: expected {u_arr.shape[0]} samples like u, got {y_arr.shape[0]} samples"
+        )
+    y_sim, x_sim = simulate_model(model, u_arr, x0)
+    if model.K is None:
+        return y_sim
+    A, B, C, D, K = model.A, model.B, model.C, model.D, model.K
+    start = None if x0 is None else as_vector(x0, "x0", length=model.n_states)
+    x_pred = propagate(A - K @ C, u_arr @ (B - K @ D).T + y_arr @ K.T, start)
+    # yhat[t] = y_sim[t] + C A^(steps-1) (x_pred[t-steps+1] - x_sim[t-steps+1]).
+    lag = steps - 1
+    gain = C @ np.linalg.matrix_power(A, lag)
+    correction = (x_pred - x_sim) @ gain.T
+    y_hat = y_sim.copy()
+    y_hat[lag:] += correction[: y_hat.shape[0] - lag]
+    return y_hat

@@ -1,0 +1,374 @@
+"""Subspace identification of innovation-form state-space models (MOESP, N4SID, CVA).
+
+Model, in discrete time with sample time ``dt``::
+
+    x[k+1] = A x[k] + B u[k] + K e[k]
+    y[k]   = C x[k] + D u[k] + e[k]
+
+The algorithm (Van Overschee and De Moor, *Subspace Identification for Linear Systems*, 1996;
+Verhaegen, *Automatica* 30(1), 1994):
+
+1. The block-Hankel data matrices ``U_p, Y_p`` (``past`` block rows) and ``U_f, Y_f``
+   (``future`` block rows) enter only through the lower-triangular factor ``L`` of the LQ
+   decomposition of ``[U_f; U_p; Y_p; Y_f]``, obtained as the Cholesky factor of their Gram
+   (built from the shift structure, :mod:`fusevib.identification.hankel`)::
+
+       [U_f]   [L11  0    0  ] [Q1]
+       [W_p] = [L21  L22  0  ] [Q2]      W_p = [U_p; Y_p]
+       [Y_f]   [L31  L32  L33] [Q3]
+
+2. The extended observability matrix ``Gamma`` spans the column space of a weighted oblique
+   projection of ``Y_f`` along ``U_f`` onto ``W_p``, ``O = L32 L22^-1 W_p``
+   (the "unifying theorem"): MOESP (PO-MOESP) takes the SVD of ``L32``; N4SID that of
+   ``L32 L22^-1 [L21 L22]``; CVA that of ``(L32 L32^T + L33 L33^T)^(-1/2) L32`` (its singular
+   values are canonical correlations between the future outputs and the past).
+3. ``C`` is the first block row of ``Gamma`` and ``A`` solves the shift equation
+   ``Gamma_up A = Gamma_down`` in least squares.
+4. ``B``, ``D`` and the initial state of each experiment minimise the simulation error
+   (:mod:`fusevib.identification.least_squares`).
+5. ``K``: the states estimated by the oblique projection, ``X = Gamma^+ O``, give the residual
+   covariances of the state and output equations; the Kalman gain solves the discrete
+   algebraic Riccati equation.
+
+Everything runs on channel-scaled data (unit RMS); the model is scaled back at the end.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.validation import FloatArray
+from fusevib.identification.experiments import Experiments
+from fusevib.identification.hankel import hankel_gram
+from fusevib.identification.horizon import arx_aic_order
+from fusevib.identification.least_squares import fit_b_d_x0
+from fusevib.identification.linalg import lstsq, robust_cholesky
+
+
+class SubspaceMethod(enum.Enum):
+    """Weighting of the subspace step."""
+
+    MOESP = "moesp"
+    N4SID = "n4sid"
+    CVA = "cva"
+
+
+class StabilityWarning(UserWarning):
+    """An identified model had unstable poles that were reflected into the unit circle."""
+
+
+#: The largest Hankel Gram (rows) the automatic horizon allows; about 50 MB and 1 s to factor.
+MAX_AUTO_GRAM_ROWS = 2400
+#: The largest past horizon the automatic choice considers.
+MAX_AUTO_HORIZON = 50
+
+
+@dataclass(frozen=True)
+class SubspaceEstimate:
+    """Result of :func:`subspace_estimate`, in scaled (unit-RMS) coordinates.
+
+    Attributes
+    ----------
+    A, B, C, D : ndarray
+        Model matrices for the scaled signals.
+    K : ndarray or None
+        Innovation gain for the scaled signals.
+    x0 : list of ndarray
+        Initial state of each experiment.
+    singular_values : ndarray
+        Singular values of the weighted projection (their number is ``future * n_outputs``).
+    canonical_correlations : ndarray
+        CVA singular values (whatever the method), used for order selection.
+    order : int
+    past, future : int
+        Horizons (block rows).
+    arx_aic : ndarray or None
+        AIC of ARX orders 1.. when the horizon was chosen automatically.
+    """
+
+    A: FloatArray
+    B: FloatArray
+    C: FloatArray
+    D: FloatArray
+    K: FloatArray | None
+    x0: list[FloatArray]
+    singular_values: FloatArray
+    canonical_correlations: FloatArray
+    order: int
+    past: int
+    future: int
+    arx_aic: FloatArray | None
+    reflected_poles: int
+
+
+def choose_horizon(
+    data: Experiments, max_order: int, *, feedthrough: bool
+) -> tuple[int, int, FloatArray | None]:
+    """Past and future horizons: the ARX-AIC order, and at least ``max_order / n_outputs + 1``."""
+    c = data.n_inputs + data.n_outputs
+    cap = max(2, min(MAX_AUTO_HORIZON, MAX_AUTO_GRAM_ROWS // (2 * c)))
+    shortest = min(data.n_samples)
+    cap = max(2, min(cap, (shortest - 1) // (4 * c) if shortest > 8 * c else 2))
+    order, aic = arx_aic_order(data, cap, feedthrough=feedthrough)
+    needed = math.ceil((max_order + 1) / data.n_outputs)
+    future = max(order, needed, 2)
+    past = max(order, 2)
+    return past, future, aic
+
+
+def _gram(data: Experiments, past: int, future: int) -> tuple[FloatArray, int]:
+    m, p = data.n_inputs, data.n_outputs
+    c = m + p
+    blocks = past + future
+    gram = np.zeros((blocks * c, blocks * c))
+    columns = 0
+    for e in range(data.n_experiments):
+        z = data.scaled_z(e)
+        if z.shape[0] < blocks:
+            continue
+        gram += hankel_gram(z, blocks)
+        columns += z.shape[0] - blocks + 1
+    rows = blocks * c
+    if columns < rows:
+        raise ValidationError(
+            f"data: too few samples for horizons past={past}, future={future}: need at least "
+            f"{rows + blocks - 1} samples in one record, got {max(data.n_samples)}; "
+            "use more data or a shorter --horizon"
+        )
+
+    # Reorder rows to [U_f; U_p; Y_p; Y_f].
+    def rows_of(first_block: int, n_blocks: int, offset: int, width: int) -> list[int]:
+        return [
+            b * c + offset + ch
+            for b in range(first_block, first_block + n_blocks)
+            for ch in range(width)
+        ]
+
+    index = (
+        rows_of(past, future, 0, m)
+        + rows_of(0, past, 0, m)
+        + rows_of(0, past, m, p)
+        + rows_of(past, future, m, p)
+    )
+    ordered = gram[np.ix_(index, index)] / columns
+    return ordered, columns
+
+
+def _inverse_sqrt(matrix: FloatArray) -> tuple[FloatArray, FloatArray]:
+    values, vectors = np.linalg.eigh(matrix)
+    values = np.clip(values, values.max() * 1e-12, None)
+    root = (vectors * np.sqrt(values)) @ vectors.T
+    inv_root = (vectors / np.sqrt(values)) @ vectors.T
+    return inv_root, root
+
+
+@dataclass(frozen=True)
+class Projection:
+    """The subspace step's factorisation, reusable for every candidate order.
+
+    Attributes
+    ----------
+    U, singular_values : ndarray
+        Left singular vectors and singular values of the weighted projection.
+    weight_back : ndarray or None
+        ``W1^-1`` (CVA), applied to ``U`` to obtain ``Gamma``.
+    canonical_correlations : ndarray
+        CVA singular values, whatever the method.
+    state_map : ndarray, shape (rows of W_p, rows of W_p)
+        ``L32 L22^-1``: the oblique projection is ``state_map @ W_p``.
+    past, future : int
+    arx_aic : ndarray or None
+    """
+
+    U: FloatArray
+    singular_values: FloatArray
+    weight_back: FloatArray | None
+    canonical_correlations: FloatArray
+    state_map: FloatArray
+    past: int
+    future: int
+    arx_aic: FloatArray | None
+    n_columns: int
+
+
+def project(
+    data: Experiments,
+    *,
+    method: SubspaceMethod,
+    past: int | None,
+    future: int | None,
+    max_order: int,
+    feedthrough: bool,
+) -> Projection:
+    """Steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD."""
+    m, p = data.n_inputs, data.n_outputs
+    arx_aic: FloatArray | None = None
+    if past is None or future is None:
+        auto_past, auto_future, arx_aic = choose_horizon(data, max_order, feedthrough=feedthrough)
+        past = auto_past if past is None else past
+        future = auto_future if future is None else future
+    if future * p <= max_order:
+        raise ValidationError(
+            f"horizon: expected future * n_outputs > order ({max_order}), got future={future} "
+            f"with {p} outputs"
+        )
+    gram, n_columns = _gram(data, past, future)
+    L = robust_cholesky(gram, lower=True)
+    rf, rp = future * m, past * (m + p)
+    L21, L22 = L[rf : rf + rp, :rf], L[rf : rf + rp, rf : rf + rp]
+    L32, L33 = L[rf + rp :, rf : rf + rp], L[rf + rp :, rf + rp :]
+    inv_w1, w1 = _inverse_sqrt(L32 @ L32.T + L33 @ L33.T)
+    weighted = inv_w1 @ L32
+    canonical = np.asarray(np.linalg.svd(weighted, compute_uv=False), dtype=float)
+    weight_back = None
+    if method is SubspaceMethod.MOESP:
+        U, s, _ = np.linalg.svd(L32, full_matrices=False)
+    elif method is SubspaceMethod.N4SID:
+        projected = np.hstack([L32 @ scipy.linalg.solve_triangular(L22, L21, lower=True), L32])
+        U, s, _ = np.linalg.svd(projected, full_matrices=False)
+    else:
+        U, s, _ = np.linalg.svd(weighted, full_matrices=False)
+        weight_back = w1
+    state_map = scipy.linalg.solve_triangular(L22.T, L32.T, lower=False).T
+    return Projection(
+        U=U,
+        singular_values=s,
+        weight_back=weight_back,
+        canonical_correlations=canonical,
+        state_map=state_map,
+        past=past,
+        future=future,
+        arx_aic=arx_aic,
+        n_columns=n_columns,
+    )
+
+
+def realise(
+    data: Experiments,
+    projection: Projection,
+    order: int,
+    *,
+    feedthrough: bool,
+    noise_model: bool,
+    estimate_x0: bool,
+    stable: bool,
+) -> SubspaceEstimate:
+    """Steps 3-5 of the algorithm for one model order."""
+    p = data.n_outputs
+    s = projection.singular_values
+    if not 1 <= order < projection.future * p:
+        raise ValidationError(
+            f"order: expected 1 <= order < future * n_outputs = {projection.future * p}, "
+            f"got {order}"
+        )
+    gamma = projection.U[:, :order] * np.sqrt(s[:order])
+    if projection.weight_back is not None:
+        gamma = projection.weight_back @ gamma
+    C = gamma[:p]
+    A = lstsq(gamma[:-p], gamma[p:])
+    reflected = 0
+    if stable:
+        A, reflected = _reflect_unstable(A)
+    B, D, x0 = fit_b_d_x0(A, C, data.u, data.y, feedthrough=feedthrough, estimate_x0=estimate_x0)
+    K = None
+    if noise_model:
+        # States of the oblique projection: X = Gamma^+ L32 L22^-1 W_p.
+        M = np.linalg.pinv(gamma) @ projection.state_map
+        K = _kalman_gain(data, M, A, B, C, D, projection.past, projection.future)
+    return SubspaceEstimate(
+        A=A,
+        B=B,
+        C=C,
+        D=D,
+        K=K,
+        x0=x0,
+        singular_values=s,
+        canonical_correlations=projection.canonical_correlations,
+        order=order,
+        past=projection.past,
+        future=projection.future,
+        arx_aic=projection.arx_aic,
+        reflected_poles=reflected,
+    )
+
+
+def order_from_singular_values(
+    canonical_correlations: FloatArray, n_columns: int, past_rows: int, max_order: int
+) -> int:
+    """Number of canonical correlations clearly above the noise floor (at most ``max_order``).
+
+    With no dynamics, the squared canonical correlations between ``a = future * n_outputs``
+    future outputs and ``b`` past rows over ``N`` columns spread up to about
+    ``(sqrt(a / N) + sqrt(b / N))^2`` (Wachter's limit of the Jacobi ensemble). A direction
+    counts as a state when its squared correlation exceeds twice that floor.
+    """
+    a = canonical_correlations.size
+    floor = (math.sqrt(a / n_columns) + math.sqrt(past_rows / n_columns)) ** 2
+    above = np.flatnonzero(canonical_correlations**2 > 2.0 * floor)
+    count = int(above[-1]) + 1 if above.size else 1
+    return max(1, min(count, max_order))
+
+
+def _reflect_unstable(A: FloatArray) -> tuple[FloatArray, int]:
+    """Reflect poles outside the unit circle to ``1 / conj(z)`` (same frequency, stable)."""
+    eigenvalues, V = np.linalg.eig(A)
+    outside = np.abs(eigenvalues) >= 1.0
+    count = int(outside.sum())
+    if not count:
+        return A, 0
+    eigenvalues = np.where(outside, 1.0 / np.conj(eigenvalues) * 0.9999999, eigenvalues)
+    stable_A = (V @ np.diag(eigenvalues) @ np.linalg.inv(V)).real
+    warnings.warn(
+        f"{count} identified pole(s) were outside the unit circle and were reflected inside; "
+        "check the order and the data",
+        StabilityWarning,
+        stacklevel=3,
+    )
+    return stable_A, count
+
+
+def _kalman_gain(
+    data: Experiments,
+    M: FloatArray,
+    A: FloatArray,
+    B: FloatArray,
+    C: FloatArray,
+    D: FloatArray,
+    past: int,
+    future: int,
+) -> FloatArray:
+    """Innovation gain from the residuals of the projected state sequence (Riccati)."""
+    m, p, n = data.n_inputs, data.n_outputs, A.shape[0]
+    Mu = M[:, : past * m].reshape(n, past, m)
+    My = M[:, past * m :].reshape(n, past, p)
+    w_list, v_list = [], []
+    for u, y in zip(data.u, data.y, strict=True):
+        columns = u.shape[0] - past - future + 1
+        if columns < 2:
+            continue
+        X = np.zeros((columns, n))
+        for b in range(past):
+            X += u[b : b + columns] @ Mu[:, b].T + y[b : b + columns] @ My[:, b].T
+        uk, yk = u[past : past + columns], y[past : past + columns]
+        v = yk - X @ C.T - uk @ D.T
+        w = X[1:] - X[:-1] @ A.T - uk[:-1] @ B.T
+        w_list.append(w)
+        v_list.append(v[:-1])
+    w_all, v_all = np.vstack(w_list), np.vstack(v_list)
+    count = w_all.shape[0]
+    Q = w_all.T @ w_all / count
+    S = w_all.T @ v_all / count
+    R = v_all.T @ v_all / count
+    try:
+        P = scipy.linalg.solve_discrete_are(A.T, C.T, Q, R, s=S)
+        gain: FloatArray = np.linalg.solve(C @ P @ C.T + R, (A @ P @ C.T + S).T).T
+    except (np.linalg.LinAlgError, ValueError):
+        gain = lstsq(v_all, w_all).T
+    return gain
