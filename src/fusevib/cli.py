@@ -11,6 +11,7 @@ import enum
 import json
 import os
 import sys
+import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -518,6 +519,18 @@ def reproduce(
     err.print(f"report written to {result}")
 
 
+def _one_line_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: object = None,
+    line: str | None = None,
+) -> None:
+    """Show a library warning as one line on stderr, without source code."""
+    sys.stderr.write(f"fusevib: warning: {_one_line(str(message))}\n")
+
+
 def _one_line(message: str) -> str:
     return " ".join(str(message).split())
 
@@ -532,7 +545,10 @@ def main(argv: list[str] | None = None) -> int:
     command = typer.main.get_command(app)
     debug = os.environ.get("FUSEVIB_DEBUG") == "1"
     try:
-        result = command.main(args=argv, prog_name="fusevib", standalone_mode=False)
+        with warnings.catch_warnings():
+            if not debug:
+                warnings.showwarning = _one_line_warning
+            result = command.main(args=argv, prog_name="fusevib", standalone_mode=False)
     except KeyboardInterrupt:
         sys.stderr.write("fusevib: interrupted\n")
         return 130

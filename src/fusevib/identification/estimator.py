@@ -208,6 +208,8 @@ class SubspaceID:
         order, method, past, future, largest, criterion = self._checked()
         step = as_scalar(dt, "dt", positive=True, unit="s")
         data = as_experiments(u, y, input_names=input_names, output_names=output_names)
+        if order is None and future is not None:  # the horizon bounds the orders to try
+            largest = max(1, min(largest, future * data.n_outputs - 1))
         validation: dict[int, float] | None = None
         if order is None and criterion is OrderCriterion.VALIDATION:
             order, validation = self._order_by_validation(data, method, past, future, largest)

@@ -175,6 +175,6 @@ def _inverse_tustin(
     a = 2.0 / T
     P = np.eye(A.shape[0]) + A
     P_inv_B = np.linalg.solve(P, B)
-    Ac: FloatArray = a * np.linalg.solve(P, A - np.eye(A.shape[0]))
+    Ac = np.asarray(a * np.linalg.solve(P, A - np.eye(A.shape[0])), dtype=float)
     Bc = 2.0 * a * np.linalg.solve(P, P_inv_B)
     return Ac, Bc, C, D - C @ P_inv_B

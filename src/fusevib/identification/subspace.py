@@ -161,6 +161,23 @@ def _gram(data: Experiments, past: int, future: int) -> tuple[FloatArray, int]:
     return ordered, columns
 
 
+#: An input row whose part not explained by the rows before it is below this fraction of its
+#: energy makes the input data singular (not persistently exciting).
+EXCITATION_TOLERANCE = 1e-10
+
+
+def _check_excitation(L: FloatArray, gram: FloatArray, n_input_rows: int, m: int) -> None:
+    """Refuse inputs that are not persistently exciting (a channel repeats another, ...)."""
+    diag = np.diag(gram)[:n_input_rows]
+    unexplained = np.diag(L)[:n_input_rows] ** 2 / diag
+    worst = int(np.argmin(unexplained))
+    if unexplained[worst] < EXCITATION_TOLERANCE:
+        raise ValidationError(
+            "data: the data matrix is singular: the inputs are not persistently exciting "
+            f"(input column {worst % m + 1} is a combination of the others or of its own past)"
+        )
+
+
 def _inverse_sqrt(matrix: FloatArray) -> tuple[FloatArray, FloatArray]:
     values, vectors = np.linalg.eigh(matrix)
     values = np.clip(values, values.max() * 1e-12, None)
@@ -222,6 +239,7 @@ def project(
     gram, n_columns = _gram(data, past, future)
     L = robust_cholesky(gram, lower=True)
     rf, rp = future * m, past * (m + p)
+    _check_excitation(L, gram, rf + past * m, m)
     L21, L22 = L[rf : rf + rp, :rf], L[rf : rf + rp, rf : rf + rp]
     L32, L33 = L[rf + rp :, rf : rf + rp], L[rf + rp :, rf + rp :]
     inv_w1, w1 = _inverse_sqrt(L32 @ L32.T + L33 @ L33.T)

@@ -18,6 +18,7 @@ regenerated as ``t0 + k dt`` so that downstream code sees one exact ``dt``.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -81,7 +82,9 @@ def _read_csv(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]
             f"{name}: {source.name}: the first row holds numbers; expected a header row of names"
         )
     try:
-        values = np.loadtxt(source, delimiter=",", skiprows=1, ndmin=2, dtype=float)
+        with warnings.catch_warnings():  # "input contained no data" is reported below
+            warnings.simplefilter("ignore", UserWarning)
+            values = np.loadtxt(source, delimiter=",", skiprows=1, ndmin=2, dtype=float)
     except ValueError as exc:
         raise ValidationError(f"{name}: {source.name}: {exc}") from None
     if values.shape[0] == 0:

@@ -1,0 +1,45 @@
+import warnings
+
+import numpy as np
+import pytest
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.metrics import compare
+from fusevib.identification.pem import Criterion, refine
+
+from .conftest import DT_3DOF_S, noisy, three_dof
+
+
+@pytest.fixture(scope="module")
+def poor_start() -> tuple[object, ...]:
+    """A deliberately short horizon (20) gives a biased subspace estimate of the fuselage case."""
+    rng = np.random.default_rng(3)
+    system = three_dof(outputs=(1,))
+    u, u_val = rng.standard_normal((8000, 2)), rng.standard_normal((8000, 2))
+    y, y_val = noisy(system.simulate(u), 40, rng), noisy(system.simulate(u_val), 40, rng)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        est = SubspaceID(order=4, horizon=20).fit(u, y, dt=DT_3DOF_S)
+    return est, u, y, u_val, y_val
+
+
+@pytest.mark.parametrize("criterion", list(Criterion))
+def test_refinement_reaches_the_noise_floor_from_a_biased_start(
+    criterion: Criterion, poor_start: tuple[object, ...]
+) -> None:
+    est, u, y, u_val, y_val = poor_start
+    start = compare(est.model_, u_val, y_val).fit_percent["y1"]  # type: ignore[attr-defined]
+    result = refine(est.model_, u, y, criterion=criterion, x0=est.x0_[0])  # type: ignore[attr-defined]
+    assert result.cost_after < result.cost_before
+    assert np.all(np.abs(result.model.poles()) < 1.0)
+    refined = compare(result.model, u_val, y_val).fit_percent["y1"]
+    assert start < 97.0 < 98.8 < refined  # 40 dB noise caps the fit at 99 %
+    if criterion is Criterion.PREDICTION:
+        assert result.model.K is not None
+
+
+def test_refine_rejects_continuous_models(poor_start: tuple[object, ...]) -> None:
+    est, u, y, _, _ = poor_start
+    with pytest.raises(ValidationError, match="expected a discrete-time model"):
+        refine(est.model_.replace(dt=None), u, y)  # type: ignore[attr-defined]

@@ -1,0 +1,86 @@
+import numpy as np
+import pytest
+import scipy.io
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.io.data import read_signals
+from fusevib.io.tables import write_columns_csv
+
+
+def _table(rng: np.random.Generator, n: int = 50) -> tuple[np.ndarray, np.ndarray]:
+    return np.arange(n) * 0.002 + 1.0, rng.standard_normal((n, 2))
+
+
+def test_csv_round_trip_and_uniform_time(tmp_path, rng: np.random.Generator) -> None:  # type: ignore[no-untyped-def]
+    t, v = _table(rng)
+    path = tmp_path / "d.csv"
+    write_columns_csv(path, ["time", "F", "z"], np.column_stack([t, v]))
+    signals = read_signals(path)
+    assert signals.names == ("F", "z")
+    assert np.array_equal(signals.values, v)
+    assert signals.dt == pytest.approx(0.002, rel=1e-12)
+
+
+def test_csv_with_time_printed_to_few_digits_is_uniform(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "d.csv"
+    rows = "\n".join(f"{k / 3:.4f},{k}" for k in range(30))  # dt = 0.3333 s, rounded to 1e-4
+    path.write_text("time,a\n" + rows + "\n")
+    assert read_signals(path).dt == pytest.approx(29 / 3 / 29, rel=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("time,a\n0,1\n0.1,nan\n0.2,3\n", "column 'a' has a NaN or infinite value at data row 2"),
+        ("time,a\n0,1\n0.1,2\n0.1,3\n", r"time must increase, but time\[2\] = 0.1 follows"),
+        ("time,a\n0,1\n0.1,2\n0.3,3\n", "time steps are not uniform"),
+        ("a,b\n0,1\n1,2\n", "expected a 'time' column"),
+        ("0,1\n1,2\n", "expected a header row of names"),
+        ("time,a\n0,1,2\n", "expected 2 columns like the header|number of columns"),
+        ("time,a\n0,x\n", "could not convert|invalid"),
+        ("time,a,a\n0,1,2\n1,2,3\n", "repeated column names: a"),
+        ("time,a\n", "no data rows"),
+    ],
+)
+def test_bad_csv_is_refused_with_a_reason(tmp_path, text: str, message: str) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(ValidationError, match=message):
+        read_signals(path)
+
+
+def test_netcdf3_and_mat(tmp_path, rng: np.random.Generator) -> None:  # type: ignore[no-untyped-def]
+    t, v = _table(rng)
+    nc_path = tmp_path / "d.nc"
+    with scipy.io.netcdf_file(nc_path, "w") as nc:
+        nc.createDimension("time", t.size)
+        time = nc.createVariable("time", "d", ("time",))
+        time[:] = t
+        force = nc.createVariable("F", "d", ("time",))
+        force[:] = v[:, 0]
+        force.units = "N"
+        z = nc.createVariable("z", "d", ("time",))
+        z[:] = v[:, 1]
+    signals = read_signals(nc_path)
+    assert signals.names == ("F", "z")
+    assert signals.units == ("N", "")
+    assert np.array_equal(signals.values, v)
+    mat_path = tmp_path / "d.mat"
+    scipy.io.savemat(mat_path, {"time": t, "F": v[:, 0], "z": v[:, 1]})
+    signals = read_signals(mat_path)
+    assert set(signals.names) == {"F", "z"}
+    assert np.array_equal(signals.channel("z"), v[:, 1])
+
+
+def test_unsupported_files(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    hdf = tmp_path / "d.nc"
+    hdf.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 32)
+    with pytest.raises(ValidationError, match=r"NetCDF-4 .*NETCDF3_64BIT"):
+        read_signals(hdf)
+    (tmp_path / "d.xlsx").write_text("x")
+    with pytest.raises(
+        ValidationError, match=r"expected a \.csv, \.nc or \.mat file, got 'd\.xlsx'"
+    ):
+        read_signals(tmp_path / "d.xlsx")
+    with pytest.raises(ValidationError, match=r"DATA: file .* does not exist"):
+        read_signals(tmp_path / "missing.csv")
