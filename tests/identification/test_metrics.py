@@ -6,7 +6,7 @@ from fusevib.identification.metrics import fit_percent
 
 
 def test_fit_percent_definition(rng: np.random.Generator) -> None:
-    y = [*rng.standard_normal((500, 2)), 3.0, -1.0]
+    y = rng.standard_normal((500, 2)) + np.array([3.0, -1.0])
     assert np.allclose(fit_percent(y, y), 100.0)
     assert np.allclose(fit_percent(y, np.broadcast_to(y.mean(axis=0), y.shape)), 0.0)
     # An error of a known size: 100 (1 - ||e|| / ||y - mean||), computed by hand.

@@ -17,10 +17,12 @@ for a deterministic (output-error) model.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.signal
+
+if TYPE_CHECKING:
+    import scipy.signal
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import (
@@ -207,6 +209,8 @@ class StateSpaceModel:
 
     def to_scipy(self) -> scipy.signal.StateSpace:
         """Convert to ``scipy.signal.StateSpace`` (continuous or discrete; names and ``K`` dropped)."""
+        import scipy.signal
+
         if self.dt is None:
             return scipy.signal.StateSpace(self.A, self.B, self.C, self.D)
         return scipy.signal.StateSpace(self.A, self.B, self.C, self.D, dt=self.dt)
@@ -214,6 +218,8 @@ class StateSpaceModel:
     @classmethod
     def from_scipy(cls, system: Any) -> StateSpaceModel:
         """Build from any ``scipy.signal`` LTI object (``StateSpace``, ``TransferFunction``, ...)."""
+        import scipy.signal
+
         if not isinstance(system, scipy.signal.lti | scipy.signal.dlti):
             raise ValidationError(
                 f"system: expected a scipy.signal lti or dlti object, got {type(system).__name__}"

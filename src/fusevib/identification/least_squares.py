@@ -19,10 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.validation import FloatArray
+from fusevib.identification.recursion import filter_shared
 from fusevib.identification.simulation import MODAL_CONDITION_LIMIT
 
 
@@ -84,17 +84,13 @@ class ModalFilters:
 
         ``psi_q[k] = sum_{l < k} lambda_q^(k-1-l) u[l]``.
         """
+        distinct = ~self.imaginary  # one filter per real pole and per complex pair
+        psi = filter_shared(self.poles[distinct], u)  # (N, n_distinct, m)
         out = np.empty((u.shape[0], self.poles.size, u.shape[1]))
-        s = 0
-        while s < self.poles.size:
-            lam = self.poles[s]
-            if s + 1 < self.poles.size and self.imaginary[s + 1]:
-                psi = scipy.signal.lfilter([0.0, 1.0], [1.0, -lam], u.astype(complex), axis=0)
-                out[:, s], out[:, s + 1] = psi.real, psi.imag
-                s += 2
-            else:
-                out[:, s] = scipy.signal.lfilter([0.0, 1.0], [1.0, -lam.real], u, axis=0)
-                s += 1
+        slots = np.flatnonzero(distinct)
+        out[:, slots] = psi.real
+        imag_slots = np.flatnonzero(self.imaginary)  # right after their pair's real part
+        out[:, imag_slots] = psi[:, np.searchsorted(slots, imag_slots - 1)].imag
         return out
 
     def free_response(self, n_samples: int) -> FloatArray:

@@ -1,20 +1,21 @@
 """Fast simulation and k-step-ahead prediction of discrete-time state-space models.
 
 The state recursion ``x[k+1] = A x[k] + g[k]`` is run in the modal coordinates of ``A``
-(``A = V diag(lambda) V^-1``), where it splits into ``n`` first-order recursions that
-``scipy.signal.lfilter`` runs in compiled code. This is tens of times faster than a Python loop
-over samples (``scipy.signal.dlsim``) and exact to rounding. A defective or nearly defective
-``A`` (eigenvector matrix condition number above 1e8) falls back to the plain loop.
+(``A = V diag(lambda) V^-1``), where it splits into ``n`` first-order recursions run by a
+blocked scan in matrix products (:mod:`fusevib.identification.recursion`). This is tens of
+times faster than a Python loop over samples (``scipy.signal.dlsim``) and exact to rounding.
+A defective or nearly defective ``A`` (eigenvector matrix condition number above 1e8) falls
+back to the plain loop.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.signal
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+from fusevib.identification.recursion import first_order_scan
 
 #: Above this eigenvector condition number the modal recursion is not trusted.
 MODAL_CONDITION_LIMIT = 1e8
@@ -46,11 +47,7 @@ def propagate(A: FloatArray, forcing: FloatArray, x0: FloatArray | None = None) 
         return _propagate_loop(A, forcing, x0)
     modal_forcing = np.linalg.solve(V, forcing.T.astype(complex)).T
     xi0 = np.linalg.solve(V, x0.astype(complex))
-    xi = np.empty_like(modal_forcing)
-    for r, lam in enumerate(eigenvalues):
-        xi[:, r] = scipy.signal.lfilter(
-            [0.0, 1.0], [1.0, -lam], modal_forcing[:, r], zi=np.array([xi0[r]])
-        )[0]
+    xi = first_order_scan(eigenvalues, modal_forcing, xi0)
     states: FloatArray = (xi @ V.T).real
     return states
 
