@@ -233,7 +233,9 @@ def main() -> None:
             label = "default (20)" if horizon is None else f"{horizon} (hand)"
             if "sippy" not in skip:
                 for method in ("N4SID", "MOESP", "CVA"):
-                    seconds, result, note = timed(lambda c=case, m=method, h=horizon: run_sippy(c, m, h))
+                    seconds, result, note = timed(
+                        lambda c=case, m=method, h=horizon: run_sippy(c, m, h)
+                    )
                     rows.append((f"SIPPY {method}", label, seconds, result, note))
             if "nfoursid" not in skip:
                 n_label = "default (2)" if horizon is None else f"{horizon} (hand)"

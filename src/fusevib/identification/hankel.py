@@ -63,3 +63,47 @@ def hankel_gram(z: FloatArray, n_blocks: int) -> FloatArray:
             blocks[i + lag, i] = blocks[i, i + lag].T
     gram: FloatArray = blocks.transpose(0, 2, 1, 3).reshape(n_blocks * c, n_blocks * c)
     return gram
+
+
+class GramBank:
+    """Hankel Grams of several records for any number of block rows up to ``max_blocks``.
+
+    The Gram for ``max_blocks`` block rows is computed once. The Gram for ``b < max_blocks``
+    block rows has the same leading entries plus the ``max_blocks - b`` columns that only the
+    shorter Hankel matrix has (at the end of each record); they are added explicitly. So the
+    ARX order scan and the subspace step share one pass over the data, and every Gram is exact.
+
+    Parameters
+    ----------
+    records : sequence of ndarray, each (n_samples_e, n_channels)
+        The stacked signals ``[u, y]`` of each experiment. Records shorter than
+        ``max_blocks`` are skipped.
+    max_blocks : int
+        Largest number of block rows needed.
+    """
+
+    def __init__(self, records: list[FloatArray], max_blocks: int) -> None:
+        self.records = [z for z in records if z.shape[0] >= max_blocks]
+        self.max_blocks = max_blocks
+        c = records[0].shape[1]
+        self.n_channels = c
+        self.gram = np.zeros((max_blocks * c, max_blocks * c))
+        for z in self.records:
+            self.gram += hankel_gram(z, max_blocks)
+
+    def leading(self, n_blocks: int) -> tuple[FloatArray, int]:
+        """Gram for ``n_blocks`` block rows, and its total number of columns."""
+        if not 1 <= n_blocks <= self.max_blocks:
+            raise ValueError(f"n_blocks: expected 1..{self.max_blocks}, got {n_blocks}")
+        size = n_blocks * self.n_channels
+        gram = self.gram[:size, :size].copy()
+        columns = 0
+        for z in self.records:
+            n_samples = z.shape[0]
+            first = n_samples - self.max_blocks + 1  # first column the big Hankel lacks
+            last = n_samples - n_blocks + 1
+            columns += last
+            if last > first:
+                extra = np.vstack([z[first + i : last + i].T for i in range(n_blocks)])
+                gram += extra @ extra.T
+        return gram, columns

@@ -18,14 +18,17 @@ import numpy as np
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.identification.experiments import Experiments
-from fusevib.identification.hankel import hankel_gram
+from fusevib.identification.hankel import GramBank
 from fusevib.identification.linalg import robust_cholesky
 
 
 def arx_aic_order(
-    data: Experiments, max_order: int, *, feedthrough: bool
+    data: Experiments, max_order: int, *, feedthrough: bool, bank: GramBank | None = None
 ) -> tuple[int, np.ndarray]:
     """ARX order (1 .. ``max_order``) with the smallest AIC, and the AIC of every order.
+
+    ``bank`` (with at least ``max_order + 1`` block rows) lets the caller share the pass over
+    the data with the subspace step.
 
     Returns
     -------
@@ -35,14 +38,9 @@ def arx_aic_order(
     m, p = data.n_inputs, data.n_outputs
     c = m + p
     n_blocks = max_order + 1
-    gram = np.zeros((n_blocks * c, n_blocks * c))
-    n_rows = 0
-    for e in range(data.n_experiments):
-        z = data.scaled_z(e)
-        if z.shape[0] <= n_blocks:
-            continue
-        gram += hankel_gram(z, n_blocks)
-        n_rows += z.shape[0] - n_blocks + 1
+    if bank is None or bank.max_blocks < n_blocks:
+        bank = GramBank([data.scaled_z(e) for e in range(data.n_experiments)], n_blocks)
+    gram, n_rows = bank.leading(n_blocks)
     if n_rows <= n_blocks * c:
         raise ValidationError(
             f"data: too few samples to choose a horizon up to {max_order}; "

@@ -79,26 +79,31 @@ class ModalFilters:
         T: FloatArray = np.stack(rows, axis=1)  # (p, n_signals, n)
         return cls(poles=np.asarray(poles), imaginary=np.asarray(imaginary), T=T)
 
-    def signals(self, u: FloatArray) -> FloatArray:
-        """Inputs filtered by each mode: shape (n_samples, n_signals, n_inputs).
+    def signals(self, u: FloatArray, out: FloatArray) -> None:
+        """Inputs filtered by each mode, into ``out`` of shape (n_samples, n_signals, n_inputs).
 
         ``psi_q[k] = sum_{l < k} lambda_q^(k-1-l) u[l]``.
         """
         distinct = ~self.imaginary  # one filter per real pole and per complex pair
         psi = filter_shared(self.poles[distinct], u)  # (N, n_distinct, m)
-        out = np.empty((u.shape[0], self.poles.size, u.shape[1]))
-        slots = np.flatnonzero(distinct)
-        out[:, slots] = psi.real
-        imag_slots = np.flatnonzero(self.imaginary)  # right after their pair's real part
-        out[:, imag_slots] = psi[:, np.searchsorted(slots, imag_slots - 1)].imag
-        return out
+        slot = 0
+        for q in range(psi.shape[1]):
+            out[:, slot] = psi[:, q].real
+            if slot + 1 < self.poles.size and self.imaginary[slot + 1]:
+                out[:, slot + 1] = psi[:, q].imag
+                slot += 2
+            else:
+                slot += 1
 
     def free_response(self, n_samples: int) -> FloatArray:
-        """``lambda_q^k`` for ``k = 0 .. n_samples-1``: shape (n_samples, n_signals, 1)."""
+        """``lambda_q^k`` for ``k = 0 .. n_samples-1``: shape (n_samples, n_signals)."""
         k = np.arange(n_samples)[:, None]
-        powers = np.power(self.poles[None, :].astype(complex), k)
+        poles = self.poles.astype(complex)
+        zero = poles == 0
+        powers = np.exp(k * np.log(np.where(zero, 1.0, poles))[None, :])
+        powers[:, zero] = (k == 0).astype(float)
         values: FloatArray = np.where(self.imaginary[None, :], powers.imag, powers.real)
-        return values[:, :, None]
+        return values
 
 
 def fit_b_d_x0(
@@ -143,10 +148,11 @@ def fit_b_d_x0(
     UU = np.zeros((m, m))
     UY = np.zeros((m, p))
     for e, (ue, ye) in enumerate(zip(u, y, strict=True)):
-        S = np.zeros((ue.shape[0], n_sig, m_ext))
-        S[:, :, :m] = filters.signals(ue)
-        if estimate_x0:
-            S[:, :, m + e : m + e + 1] = filters.free_response(ue.shape[0])
+        S = np.empty((ue.shape[0], n_sig, m_ext))
+        filters.signals(ue, S[:, :, :m])
+        if extra:
+            S[:, :, m:] = 0.0
+            S[:, :, m + e] = filters.free_response(ue.shape[0])
         flat = S.reshape(ue.shape[0], n_sig * m_ext)
         P += flat.T @ flat
         SY += flat.T @ ye

@@ -7,8 +7,9 @@ few matrix products:
 
 - inside a block of ``L`` samples, from a zero start, ``xi[i] = sum_{l < i} lambda^(i-1-l) g[l]``
   is a product with the ``L x L`` lower-triangular Toeplitz matrix of powers of ``lambda``;
-- the block-start states are carried across blocks by ``s[b+1] = lambda^L s[b] + xi_end[b]``
-  (one short loop over blocks), and each block adds ``lambda^i s[b]``.
+- the block-start states obey the same recursion one level up,
+  ``s[b+1] = lambda^L s[b] + xi_end[b]``, which is scanned the same way (recursively, so a
+  record of ``N`` samples takes ``log_L N`` levels); each block then adds ``lambda^i s[b]``.
 
 Only powers up to ``lambda^L`` appear, so the result is exact to rounding for any ``|lambda| <= 1``
 (and for mildly unstable poles over short records).
@@ -20,7 +21,7 @@ import numpy as np
 
 from fusevib.core.validation import ComplexArray
 
-#: Samples per block: the cost per sample grows with it, the loop over blocks shrinks with it.
+#: Samples per block: the cost per sample grows with it, the number of levels shrinks with it.
 BLOCK = 64
 
 
@@ -29,34 +30,54 @@ def _toeplitz(lam: ComplexArray) -> np.ndarray:
     k = np.arange(BLOCK)
     powers = lam[:, None] ** k[None, :]
     lag = k[:, None] - 1 - k[None, :]
-    return np.where(lag[None] >= 0, powers[:, np.clip(lag, 0, None)], 0.0)
+    toeplitz: np.ndarray = np.where(lag[None] >= 0, powers[:, np.clip(lag, 0, None)], 0.0)
+    return toeplitz
 
 
 def _matmul(T: np.ndarray, g: np.ndarray) -> np.ndarray:
     """``T @ g`` without promoting a real ``g`` to complex (half the flops)."""
-    product: np.ndarray = (
-        (T.real @ g) + 1j * (T.imag @ g) if np.iscomplexobj(T) and not np.iscomplexobj(g) else T @ g
-    )
-    return product
+    if not (np.iscomplexobj(T) and not np.iscomplexobj(g)):
+        product: np.ndarray = T @ g
+        return product
+    real = np.ascontiguousarray(T.real) @ g
+    out = np.empty(real.shape, dtype=complex)
+    out.real = real
+    out.imag = np.ascontiguousarray(T.imag) @ g
+    return out
 
 
-def _carry(
-    lam: ComplexArray, local: np.ndarray, g_end: np.ndarray, initial: np.ndarray | None
+def _finish(
+    lam: ComplexArray,
+    local: np.ndarray,
+    last_forcing: np.ndarray,
+    initial: np.ndarray | None,
+    n_samples: int,
 ) -> np.ndarray:
-    """Add each block's start state: ``xi[b, i] = local[b, i] + lam^i s[b]``."""
-    blocks, _, r, c = local.shape
-    ends = lam[None, :, None] * local[:, -1] + g_end  # state right after each block
-    starts = np.empty((blocks, r, c), dtype=local.dtype)
-    starts[0] = 0.0 if initial is None else np.reshape(initial, (r, -1))
-    step = (lam**BLOCK)[:, None]
-    for b in range(blocks - 1):
-        starts[b + 1] = step * starts[b] + ends[b]
-    powers = lam[None, :] ** np.arange(BLOCK)[:, None]  # (BLOCK, r)
-    local += powers[None, :, :, None] * starts[:, None]
-    return local
+    """Add the block-start states to ``local`` (r, BLOCK, blocks, c); return (N, r, c).
+
+    ``local`` holds each block's response from a zero start; ``last_forcing`` (r, blocks, c)
+    is the forcing at each block's last sample.
+    """
+    r, _, blocks, c = local.shape
+    if blocks == 1:  # one block: its start is the initial state
+        starts = None if initial is None else np.reshape(initial, (1, r, c))
+    else:
+        # State right after block b from a zero start; then s[b+1] = lam^BLOCK s[b] + ends[b].
+        ends = lam[:, None, None] * local[:, -1] + last_forcing
+        starts = first_order_scan(
+            lam**BLOCK,
+            ends.transpose(1, 0, 2),
+            None if initial is None else np.reshape(initial, (r, c)),
+        )  # (blocks, r, c), starts[0] = initial
+    if starts is not None:
+        powers = lam[:, None] ** np.arange(BLOCK)[None, :]  # (r, BLOCK)
+        local = local + powers[:, :, None, None] * starts.transpose(1, 0, 2)[:, None, :, :]
+    out: np.ndarray = local.transpose(2, 1, 0, 3).reshape(blocks * BLOCK, r, c)[:n_samples]
+    return out
 
 
-def _blocked(values: np.ndarray) -> tuple[np.ndarray, int]:
+def _blocks(values: np.ndarray) -> tuple[np.ndarray, int]:
+    """Zero-pad the time axis to whole blocks: (blocks, BLOCK, ...)."""
     n_samples = values.shape[0]
     blocks = -(-n_samples // BLOCK)
     padded = np.zeros((blocks * BLOCK, *values.shape[1:]), dtype=values.dtype)
@@ -86,14 +107,13 @@ def first_order_scan(
     lam = np.asarray(poles)
     squeeze = forcing.ndim == 2
     g = forcing[:, :, None] if squeeze else forcing
-    g_blocks, n_samples = _blocked(g)
-    T = _toeplitz(lam)
-    dtype = np.result_type(lam, g, np.float64)
-    local = np.empty(g_blocks.shape, dtype=dtype)
-    for q in range(lam.size):
-        local[:, :, q, :] = _matmul(T[q], g_blocks[:, :, q, :])
-    xi = _carry(lam, local, g_blocks[:, -1], initial)
-    out = xi.reshape(-1, *g.shape[1:])[:n_samples]
+    r, c = g.shape[1], g.shape[2]
+    g_blocks, n_samples = _blocks(g)  # (blocks, BLOCK, r, c)
+    blocks = g_blocks.shape[0]
+    columns = np.ascontiguousarray(g_blocks.transpose(2, 1, 0, 3)).reshape(r, BLOCK, blocks * c)
+    local = _matmul(_toeplitz(lam), columns).reshape(r, BLOCK, blocks, c)
+    start = None if initial is None else np.reshape(initial, (r, c))
+    out = _finish(lam, local, columns.reshape(r, BLOCK, blocks, c)[:, -1], start, n_samples)
     return out[:, :, 0] if squeeze else out
 
 
@@ -113,12 +133,11 @@ def filter_shared(poles: ComplexArray, u: np.ndarray) -> np.ndarray:
         All poles in one matrix product per block row.
     """
     lam = np.asarray(poles)
-    u_blocks, n_samples = _blocked(u)  # (blocks, BLOCK, c)
-    blocks, _, c = u_blocks.shape
-    r = lam.size
+    r, c = lam.size, u.shape[1]
+    u_blocks, n_samples = _blocks(u)  # (blocks, BLOCK, c)
+    blocks = u_blocks.shape[0]
+    columns = np.ascontiguousarray(u_blocks.transpose(1, 0, 2)).reshape(BLOCK, blocks * c)
     T = _toeplitz(lam).reshape(r * BLOCK, BLOCK)
-    columns = u_blocks.transpose(1, 0, 2).reshape(BLOCK, blocks * c)
-    local = _matmul(T, columns).reshape(r, BLOCK, blocks, c).transpose(2, 1, 0, 3)
-    g_end = np.broadcast_to(u_blocks[:, -1][:, None, :], (blocks, r, c))
-    xi = _carry(lam, np.ascontiguousarray(local), g_end, None)
-    return xi.reshape(blocks * BLOCK, r, c)[:n_samples]
+    local = _matmul(T, columns).reshape(r, BLOCK, blocks, c)
+    last = np.broadcast_to(u_blocks[:, -1][None], (r, blocks, c))
+    return _finish(lam, local, last, None, n_samples)

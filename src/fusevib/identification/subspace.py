@@ -46,7 +46,7 @@ import scipy.linalg
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import FloatArray
 from fusevib.identification.experiments import Experiments
-from fusevib.identification.hankel import hankel_gram
+from fusevib.identification.hankel import GramBank
 from fusevib.identification.horizon import arx_aic_order
 from fusevib.identification.least_squares import fit_b_d_x0
 from fusevib.identification.linalg import lstsq, robust_cholesky
@@ -64,8 +64,8 @@ class StabilityWarning(UserWarning):
     """An identified model had unstable poles that were reflected into the unit circle."""
 
 
-#: The largest Hankel Gram (rows) the automatic horizon allows; about 50 MB and 1 s to factor.
-MAX_AUTO_GRAM_ROWS = 2400
+#: The largest Hankel Gram (rows) the automatic horizon allows (20 MB, a tenth of a second to factor).
+MAX_AUTO_GRAM_ROWS = 1600
 #: The largest past horizon the automatic choice considers.
 MAX_AUTO_HORIZON = 50
 
@@ -108,34 +108,35 @@ class SubspaceEstimate:
     reflected_poles: int
 
 
-def choose_horizon(
-    data: Experiments, max_order: int, *, feedthrough: bool
-) -> tuple[int, int, FloatArray | None]:
-    """Past and future horizons: the ARX-AIC order, and at least ``max_order / n_outputs + 1``."""
+def _auto_cap(data: Experiments) -> int:
+    """Largest past horizon the automatic choice considers (Gram size and record length)."""
     c = data.n_inputs + data.n_outputs
     cap = max(2, min(MAX_AUTO_HORIZON, MAX_AUTO_GRAM_ROWS // (2 * c)))
     shortest = min(data.n_samples)
-    cap = max(2, min(cap, (shortest - 1) // (4 * c) if shortest > 8 * c else 2))
-    order, aic = arx_aic_order(data, cap, feedthrough=feedthrough)
+    return max(2, min(cap, (shortest - 1) // (4 * c) if shortest > 8 * c else 2))
+
+
+def choose_horizon(
+    data: Experiments, max_order: int, *, feedthrough: bool, bank: GramBank | None = None
+) -> tuple[int, int, FloatArray | None]:
+    """Past and future horizons: the ARX-AIC order, and at least ``max_order / n_outputs + 1``."""
+    order, aic = arx_aic_order(data, _auto_cap(data), feedthrough=feedthrough, bank=bank)
     needed = math.ceil((max_order + 1) / data.n_outputs)
     future = max(order, needed, 2)
     past = max(order, 2)
     return past, future, aic
 
 
-def _gram(data: Experiments, past: int, future: int) -> tuple[FloatArray, int]:
+def _gram(bank: GramBank, data: Experiments, past: int, future: int) -> tuple[FloatArray, int]:
     m, p = data.n_inputs, data.n_outputs
     c = m + p
     blocks = past + future
-    gram = np.zeros((blocks * c, blocks * c))
-    columns = 0
-    for e in range(data.n_experiments):
-        z = data.scaled_z(e)
-        if z.shape[0] < blocks:
-            continue
-        gram += hankel_gram(z, blocks)
-        columns += z.shape[0] - blocks + 1
     rows = blocks * c
+    columns = 0
+    if blocks <= max(data.n_samples):
+        if bank.max_blocks < blocks:
+            bank = GramBank([data.scaled_z(e) for e in range(data.n_experiments)], blocks)
+        gram, columns = bank.leading(blocks)
     if columns < rows:
         raise ValidationError(
             f"data: too few samples for horizons past={past}, future={future}: need at least "
@@ -227,16 +228,24 @@ def project(
     """Steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD."""
     m, p = data.n_inputs, data.n_outputs
     arx_aic: FloatArray | None = None
+    records = [data.scaled_z(e) for e in range(data.n_experiments)]
+    longest = max(data.n_samples)
     if past is None or future is None:
-        auto_past, auto_future, arx_aic = choose_horizon(data, max_order, feedthrough=feedthrough)
+        cap = _auto_cap(data)
+        bank = GramBank(records, min(2 * cap, longest))
+        auto_past, auto_future, arx_aic = choose_horizon(
+            data, max_order, feedthrough=feedthrough, bank=bank
+        )
         past = auto_past if past is None else past
         future = auto_future if future is None else future
+    else:
+        bank = GramBank(records, min(past + future, longest))
     if future * p <= max_order:
         raise ValidationError(
             f"horizon: expected future * n_outputs > order ({max_order}), got future={future} "
             f"with {p} outputs"
         )
-    gram, n_columns = _gram(data, past, future)
+    gram, n_columns = _gram(bank, data, past, future)
     L = robust_cholesky(gram, lower=True)
     rf, rp = future * m, past * (m + p)
     _check_excitation(L, gram, rf + past * m, m)

@@ -67,9 +67,33 @@ def read_signals(
     return _assemble(columns, names, units, source, name, require_time, require_uniform)
 
 
+def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
+    """Numbers of a well-formed CSV body in one C pass, or ``None`` to let loadtxt explain.
+
+    ``numpy.fromstring`` reads about twice as fast as ``loadtxt``; any irregularity (a token
+    that is not a number, a ragged row, blank lines, CRLF) falls back to ``loadtxt``, which
+    also gives the precise error.
+    """
+    text = body.rstrip("\n")
+    if not text or "\r" in text or "\n\n" in text:
+        return None
+    n_rows = text.count("\n") + 1
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", DeprecationWarning)
+            flat = np.fromstring(text.replace("\n", ","), dtype=float, sep=",")
+    except (DeprecationWarning, ValueError):
+        return None
+    if flat.size != n_rows * n_columns:
+        return None
+    values: FloatArray = flat.reshape(n_rows, n_columns)
+    return values
+
+
 def _read_csv(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]]:
     with source.open(encoding="utf-8") as handle:
         header_line = handle.readline()
+        body = handle.read()
     names = [field.strip().strip('"') for field in header_line.strip().split(",")]
     if not header_line.strip() or any(not n for n in names):
         raise ValidationError(f"{name}: {source.name}: expected a header row of column names")
@@ -81,6 +105,9 @@ def _read_csv(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]
         raise ValidationError(
             f"{name}: {source.name}: the first row holds numbers; expected a header row of names"
         )
+    fast = _parse_fast(body, len(names))
+    if fast is not None:
+        return fast, names, [""] * len(names)
     try:
         with warnings.catch_warnings():  # "input contained no data" is reported below
             warnings.simplefilter("ignore", UserWarning)

@@ -1,0 +1,46 @@
+import numpy as np
+import pytest
+
+from fusevib.identification.recursion import BLOCK, filter_shared, first_order_scan
+
+
+def loop(poles: np.ndarray, forcing: np.ndarray, initial: np.ndarray) -> np.ndarray:
+    """xi[k+1] = poles xi[k] + forcing[k], one sample at a time (the definition)."""
+    xi = np.empty(forcing.shape, dtype=complex)
+    state = initial.astype(complex)
+    for k in range(forcing.shape[0]):
+        xi[k] = state
+        state = poles[:, None] * state + forcing[k]
+    return xi
+
+
+POLES = np.array([0.9999 * np.exp(0.03j), 0.98 * np.exp(0.5j), 0.5, -0.3, 0.0])
+
+
+@pytest.mark.parametrize("n_samples", [1, 2, BLOCK - 1, BLOCK, BLOCK + 1, 3 * BLOCK**2 + 5])
+def test_scan_equals_the_sample_by_sample_recursion(
+    n_samples: int, rng: np.random.Generator
+) -> None:
+    forcing = rng.standard_normal((n_samples, POLES.size, 3))
+    initial = rng.standard_normal((POLES.size, 3))
+    expected = loop(POLES, forcing, initial)
+    got = first_order_scan(POLES, forcing, initial)
+    assert got.shape == expected.shape
+    assert np.allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    shared = filter_shared(POLES, forcing[:, 0, :])
+    expected_shared = loop(
+        POLES, np.repeat(forcing[:, :1, :], POLES.size, axis=1), np.zeros((POLES.size, 3))
+    )
+    assert np.allclose(
+        shared, expected_shared, rtol=0, atol=1e-12 * max(np.abs(expected_shared).max(), 1.0)
+    )
+
+
+def test_two_dimensional_forcing_keeps_its_shape(rng: np.random.Generator) -> None:
+    forcing = rng.standard_normal((100, 2))
+    got = first_order_scan(np.array([0.5, 0.9]), forcing)
+    assert got.shape == (100, 2)
+    assert np.isrealobj(got)
+    assert np.allclose(
+        got, loop(np.array([0.5, 0.9]), forcing[:, :, None], np.zeros((2, 1)))[:, :, 0].real
+    )
