@@ -13,7 +13,7 @@ the identification call; "ratio" is that time over fusevib's on the same case. F
 fit (%) of each model's simulation, from zero state, on the validation realisation's measured
 outputs, averaged over outputs; 40 dB of noise caps it at 99 %. On case 3 the whole
 ``fusevib identify`` command (process start, CSV reading, identification, model file) is
-timed too, against SIPPY's N4SID call alone.
+timed too (best of three runs, CSV and .mat data), against SIPPY's N4SID call alone.
 
 Run (needs ``pip install sippy-unipi nfoursid``; nfoursid needs about 7 GB of memory per call
 at 20,000 samples because it forms an N x N matrix)::
@@ -180,15 +180,21 @@ def timed(call: Callable[[], Identified]) -> tuple[float, Identified | None, str
     return time.perf_counter() - start, result, ""
 
 
-def cli_seconds(case: Case) -> float:
-    """Wall time of the whole `fusevib identify` command on the case's data as CSV."""
+def cli_seconds(case: Case, suffix: str) -> float:
+    """Wall time of the whole `fusevib identify` command on the case's data (.csv or .mat)."""
+    import scipy.io
+
     with tempfile.TemporaryDirectory() as folder:
-        data = Path(folder) / "data.csv"
+        data = Path(folder) / f"data{suffix}"
         names = [f"u{i}" for i in range(case.u.shape[1])] + [
             f"y{i}" for i in range(case.y.shape[1])
         ]
         t = np.arange(N_SAMPLES) * case.system.dt
-        write_columns_csv(data, ["time", *names], np.column_stack([t, case.u, case.y]))
+        columns = np.column_stack([t, case.u, case.y])
+        if suffix == ".csv":  # 17 significant digits, as fusevib writes
+            write_columns_csv(data, ["time", *names], columns)
+        else:
+            scipy.io.savemat(data, dict(zip(["time", *names], columns.T, strict=True)))
         command = [
             sys.executable,
             "-m",
@@ -204,9 +210,12 @@ def cli_seconds(case: Case) -> float:
             "--out",
             str(Path(folder) / "model.json"),
         ]
-        start = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True, env=os.environ.copy())
-        return time.perf_counter() - start
+        best = float("inf")
+        for _ in range(3):  # best of three: the command is short, the machine is shared
+            start = time.perf_counter()
+            subprocess.run(command, check=True, capture_output=True, env=os.environ.copy())
+            best = min(best, time.perf_counter() - start)
+        return best
 
 
 def main() -> None:
@@ -249,13 +258,12 @@ def main() -> None:
                 flush=True,
             )
         if key == "3":
-            seconds = cli_seconds(case)
             sippy = [r for r in rows if r[0] == "SIPPY N4SID" and r[1].startswith("default")]
-            ratio = f"{sippy[0][2] / seconds:.1f}x faster than SIPPY N4SID" if sippy else ""
-            print(
-                f"| {case.name} | `fusevib identify` command (whole) | auto | {seconds:.2f} | {ratio} | |",
-                flush=True,
-            )
+            for suffix in (".csv", ".mat"):
+                seconds = cli_seconds(case, suffix)
+                ratio = f"SIPPY N4SID / this = {sippy[0][2] / seconds:.1f}" if sippy else ""
+                tool = f"`fusevib identify` command, whole, {suffix} data"
+                print(f"| {case.name} | {tool} | auto | {seconds:.2f} | {ratio} | |", flush=True)
 
 
 if __name__ == "__main__":
