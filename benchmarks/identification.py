@@ -176,7 +176,8 @@ def timed(call: Callable[[], Identified]) -> tuple[float, Identified | None, str
             warnings.simplefilter("ignore")
             result = call()
     except (MemoryError, np.linalg.LinAlgError, ValueError) as exc:
-        return time.perf_counter() - start, None, f"{type(exc).__name__}"
+        message = " ".join(str(exc).split())[:60]
+        return time.perf_counter() - start, None, f"fails: {type(exc).__name__}: {message}"
     return time.perf_counter() - start, result, ""
 
 

@@ -243,3 +243,34 @@ def test_compare_refuses_data_at_another_sample_time(
     assert code == 2
     assert "MODEL: file" in err
     assert not (tmp_path / "p.csv").exists()
+
+
+def test_several_data_files_are_experiments_identified_together(
+    tmp_path: Path, records: tuple[Path, Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    estimation, validation = records
+    model = tmp_path / "m.json"
+    code, out, err = run(
+        [
+            "identify",
+            str(estimation),
+            str(validation),
+            "--input",
+            "F1,F3",
+            "--output",
+            "z",
+            "--order",
+            "4",
+            "--refine",
+            "--json",
+            "--out",
+            str(model),
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["data"] == ["estimation.csv", "validation.csv"]
+    assert summary["n_samples"] == [8000, 8000]
+    code, out, _ = run(["compare", str(model), str(validation), "--json"], capsys)
+    assert json.loads(out)["fit_percent"]["z"] > 97.0

@@ -352,9 +352,21 @@ def _order(text: str) -> int | None:
     return value
 
 
+DataFilesArgument = Annotated[
+    list[Path],
+    typer.Argument(
+        help=(
+            "One or more files (experiments identified together), each CSV (header row, a "
+            "'time' column in s with uniform steps), NetCDF-3 or .mat."
+        ),
+        show_default=False,
+    ),
+]
+
+
 @app.command()
 def identify(
-    data: DataArgument,
+    data: DataFilesArgument,
     input_names: Annotated[
         str, typer.Option("--input", help="Input column names, comma-separated.")
     ],
@@ -391,6 +403,8 @@ def identify(
 ) -> None:
     """Identify a discrete-time state-space model (subspace, innovation form) from data.
 
+    Several DATA files are separate experiments (e.g. load cases) identified together.
+
     Example: fusevib identify data.csv --input F1,F2 --output z --order auto --out model.json
     """
     from fusevib.identification.pem import Criterion
@@ -409,9 +423,9 @@ def identify(
         raise FusevibError(f"--horizon: expected a positive integer, got {horizon}")
     if max_order < 1:
         raise FusevibError(f"--max-order: expected a positive integer, got {max_order}")
-    signals = _read_data(data)
+    records = [_read_data(path) for path in data]
     result = identify_signals(
-        signals,
+        records,
         inputs,
         outputs,
         order=chosen_order,
@@ -420,7 +434,7 @@ def identify(
         max_order=max_order,
         feedthrough=feedthrough,
         refine_criterion=Criterion(criterion.value) if refine else None,
-        source=data.name,
+        sources=[path.name for path in data],
     )
     write_model(target, result.stored)
     summary = model_to_dict(result.stored)["provenance"]

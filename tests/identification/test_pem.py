@@ -43,3 +43,16 @@ def test_refine_rejects_continuous_models(poor_start: tuple[object, ...]) -> Non
     est, u, y, _, _ = poor_start
     with pytest.raises(ValidationError, match="expected a discrete-time model"):
         refine(est.model_.replace(dt=None), u, y)  # type: ignore[attr-defined]
+
+
+def test_refinement_over_several_records_keeps_one_initial_state_each(
+    poor_start: tuple[object, ...],
+) -> None:
+    est, u, y, _, _ = poor_start
+    halves_u = [u[:4000], u[4000:]]  # type: ignore[index]
+    halves_y = [y[:4000], y[4000:]]  # type: ignore[index]
+    result = refine(est.model_, halves_u, halves_y, max_evaluations=40)  # type: ignore[attr-defined]
+    assert len(result.x0) == 2
+    assert result.cost_after < result.cost_before
+    with pytest.raises(ValidationError, match="x0: expected 2 initial states, got 1"):
+        refine(est.model_, halves_u, halves_y, x0=[np.zeros(4)])  # type: ignore[attr-defined]

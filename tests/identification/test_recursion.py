@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from fusevib.identification.recursion import BLOCK, filter_shared, first_order_scan
+from fusevib.identification.recursion import BLOCK, filter_shared_parts, first_order_scan
 
 
 def loop(poles: np.ndarray, forcing: np.ndarray, initial: np.ndarray) -> np.ndarray:
@@ -27,13 +27,17 @@ def test_scan_equals_the_sample_by_sample_recursion(
     got = first_order_scan(POLES, forcing, initial)
     assert got.shape == expected.shape
     assert np.allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
-    shared = filter_shared(POLES, forcing[:, 0, :])
-    expected_shared = loop(
-        POLES, np.repeat(forcing[:, :1, :], POLES.size, axis=1), np.zeros((POLES.size, 3))
-    )
-    assert np.allclose(
-        shared, expected_shared, rtol=0, atol=1e-12 * max(np.abs(expected_shared).max(), 1.0)
-    )
+    parts = filter_shared_parts(POLES, forcing[:, 0, :])
+    shared_forcing = np.repeat(forcing[:, :1, :], POLES.size, axis=1)
+    expected_shared = loop(POLES, shared_forcing, np.zeros((POLES.size, 3)))
+    scale = max(np.abs(expected_shared).max(), 1.0)
+    for q, (real_part, imag_part) in enumerate(parts):
+        assert np.allclose(real_part, expected_shared[:, q].real, rtol=0, atol=1e-12 * scale)
+        if POLES[q].imag == 0:
+            assert imag_part is None
+        else:
+            assert imag_part is not None
+            assert np.allclose(imag_part, expected_shared[:, q].imag, rtol=0, atol=1e-12 * scale)
 
 
 def test_two_dimensional_forcing_keeps_its_shape(rng: np.random.Generator) -> None:

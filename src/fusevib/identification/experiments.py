@@ -55,7 +55,8 @@ class Experiments:
         return np.hstack([self.u[index], self.y[index]])
 
 
-def _records(value: Any, name: str) -> list[Any]:
+def as_records(value: Any, name: str) -> list[Any]:
+    """One array or a list of arrays (one per experiment), as a list."""
     if isinstance(value, list | tuple) and value and np.ndim(value[0]) == 2:
         return list(value)
     if isinstance(value, list | tuple) and not value:
@@ -81,7 +82,7 @@ def as_experiments(
     input_names, output_names : sequence of str, optional
         Channel names used in error messages.
     """
-    u_list, y_list = _records(u, "u"), _records(y, "y")
+    u_list, y_list = as_records(u, "u"), as_records(y, "y")
     if len(u_list) != len(y_list):
         raise ValidationError(
             f"y: expected {len(u_list)} experiments like u, got {len(y_list)} experiments"

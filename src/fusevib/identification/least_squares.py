@@ -22,7 +22,7 @@ import scipy.linalg
 
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.validation import FloatArray
-from fusevib.identification.recursion import filter_shared
+from fusevib.identification.recursion import filter_shared_parts
 from fusevib.identification.simulation import MODAL_CONDITION_LIMIT
 
 
@@ -85,14 +85,12 @@ class ModalFilters:
         ``psi_q[k] = sum_{l < k} lambda_q^(k-1-l) u[l]``.
         """
         distinct = ~self.imaginary  # one filter per real pole and per complex pair
-        psi = filter_shared(self.poles[distinct], u)  # (N, n_distinct, m)
         slot = 0
-        for q in range(psi.shape[1]):
-            out[:, slot] = psi[:, q].real
-            if slot + 1 < self.poles.size and self.imaginary[slot + 1]:
-                out[:, slot + 1] = psi[:, q].imag
-                slot += 2
-            else:
+        for real_part, imag_part in filter_shared_parts(self.poles[distinct], u):
+            out[:, slot] = real_part
+            slot += 1
+            if imag_part is not None:
+                out[:, slot] = imag_part
                 slot += 1
 
     def free_response(self, n_samples: int) -> FloatArray:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import enum
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,6 +34,7 @@ import numpy as np
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+from fusevib.identification.experiments import as_records
 from fusevib.identification.simulation import propagate
 
 
@@ -55,8 +57,8 @@ class Refinement:
     ----------
     model : StateSpaceModel
         Refined model (modal state coordinates).
-    x0 : ndarray, shape (n_states,)
-        Refined initial state of the record, in the refined model's coordinates.
+    x0 : list of ndarray, shape (n_states,) each
+        Refined initial state of each experiment, in the refined model's coordinates.
     cost_before, cost_after : float
         Mean squared scaled error before and after.
     iterations : int
@@ -66,7 +68,7 @@ class Refinement:
     """
 
     model: StateSpaceModel
-    x0: FloatArray
+    x0: list[FloatArray]
     cost_before: float
     cost_after: float
     iterations: int
@@ -85,6 +87,7 @@ class _Layout:
     feedthrough: bool
     with_k: bool
     with_x0: bool
+    n_experiments: int = 1
 
     @property
     def sizes(self) -> list[tuple[str, int]]:
@@ -95,7 +98,7 @@ class _Layout:
             ("C", p * n),
             ("D", p * m if self.feedthrough else 0),
             ("K", n * p if self.with_k else 0),
-            ("x0", n if self.with_x0 else 0),
+            ("x0", n * self.n_experiments if self.with_x0 else 0),
         ]
 
     def unpack(self, theta: FloatArray) -> dict[str, FloatArray]:
@@ -151,11 +154,11 @@ def _theta_to_A(theta: FloatArray, pairs: int, reals: int) -> FloatArray:
 
 def refine(
     model: StateSpaceModel,
-    u: ArrayInput,
-    y: ArrayInput,
+    u: ArrayInput | Sequence[ArrayInput],
+    y: ArrayInput | Sequence[ArrayInput],
     *,
     criterion: Criterion = Criterion.SIMULATION,
-    x0: ArrayInput | None = None,
+    x0: ArrayInput | Sequence[ArrayInput] | None = None,
     estimate_x0: bool = True,
     feedthrough: bool | None = None,
     max_evaluations: int = 200,
@@ -166,16 +169,16 @@ def refine(
     ----------
     model : StateSpaceModel
         Discrete-time starting model (e.g. ``SubspaceID(...).fit(...).model_``).
-    u : array_like, shape (n_samples, n_inputs)
+    u : array_like (n_samples, n_inputs), or a list of them (one per experiment)
         Inputs.
-    y : array_like, shape (n_samples, n_outputs)
+    y : array_like (n_samples, n_outputs), or a list of them
         Measured outputs.
     criterion : Criterion, default SIMULATION
         ``PREDICTION`` also refines ``K`` (a model without ``K`` starts from ``K = 0``).
-    x0 : array_like, shape (n_states,), optional
-        Starting initial state; zero by default.
+    x0 : array_like (n_states,), or a list of them (one per experiment), optional
+        Starting initial states; zero by default.
     estimate_x0 : bool, default True
-        Refine the initial state too.
+        Refine each experiment's initial state too.
     feedthrough : bool, optional
         Refine ``D``; by default when ``model.D`` is not all zero.
     max_evaluations : int, default 200
@@ -186,21 +189,24 @@ def refine(
     if model.dt is None:
         raise ValidationError("model: expected a discrete-time model, got continuous time")
     criterion = Criterion(criterion)
-    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
-    y_arr = as_signal_array(y, "y", n_channels=model.n_outputs)
-    if u_arr.shape[0] != y_arr.shape[0]:
-        raise ValidationError(f"y: expected {u_arr.shape[0]} samples like u, got {y_arr.shape[0]}")
-    start = (
-        np.zeros(model.n_states)
-        if x0 is None
-        else np.array(as_vector(x0, "x0", length=model.n_states))
-    )
+    us = [as_signal_array(ui, "u", n_channels=model.n_inputs) for ui in as_records(u, "u")]
+    ys = [as_signal_array(yi, "y", n_channels=model.n_outputs) for yi in as_records(y, "y")]
+    if len(us) != len(ys) or any(a.shape[0] != b.shape[0] for a, b in zip(us, ys, strict=False)):
+        raise ValidationError("y: expected the same experiments and sample counts as u")
+    n_exp = len(us)
+    if x0 is None:
+        starts = [np.zeros(model.n_states)] * n_exp
+    else:
+        given = list(x0) if n_exp > 1 else [x0]  # type: ignore[arg-type]
+        if len(given) != n_exp:
+            raise ValidationError(f"x0: expected {n_exp} initial states, got {len(given)}")
+        starts = [np.array(as_vector(v, "x0", length=model.n_states)) for v in given]
     use_d = bool(np.any(model.D)) if feedthrough is None else bool(feedthrough)
     with_k = criterion is Criterion.PREDICTION
     T, pairs, reals = _modal_form(model)
     Tinv = np.linalg.inv(T)
     n, m, p = model.n_states, model.n_inputs, model.n_outputs
-    layout = _Layout(n, m, p, pairs, reals, use_d, with_k, estimate_x0)
+    layout = _Layout(n, m, p, pairs, reals, use_d, with_k, estimate_x0, n_exp)
     K0 = np.zeros((n, p)) if model.K is None else model.K
     pieces = [
         _poles_to_theta(Tinv @ model.A @ T, pairs, reals),
@@ -208,12 +214,12 @@ def refine(
         (model.C @ T).ravel(),
         model.D.ravel() if use_d else np.zeros(0),
         (Tinv @ K0).ravel() if with_k else np.zeros(0),
-        Tinv @ start if estimate_x0 else np.zeros(0),
+        np.concatenate([Tinv @ s0 for s0 in starts]) if estimate_x0 else np.zeros(0),
     ]
     theta0 = np.concatenate(pieces)
-    y_scale = np.sqrt(np.mean(y_arr**2, axis=0))
+    y_scale = np.sqrt(np.mean(np.vstack(ys) ** 2, axis=0))
     y_scale[y_scale == 0.0] = 1.0
-    fixed_x0 = Tinv @ start
+    fixed_x0 = np.concatenate([Tinv @ s0 for s0 in starts])
     fixed_d = model.D
 
     def matrices(theta: FloatArray) -> tuple[FloatArray, ...]:
@@ -228,15 +234,18 @@ def refine(
 
     def residual(theta: FloatArray) -> FloatArray:
         A, B, C, D, K, xs = matrices(theta)
+        errors = []
         with np.errstate(all="ignore"):  # an unstable predictor overflows; caught below
-            if with_k:
-                states = propagate(A - K @ C, u_arr @ (B - K @ D).T + y_arr @ K.T, xs)
-            else:
-                states = propagate(A, u_arr @ B.T, xs)
-            error = (y_arr - states @ C.T - u_arr @ D.T) / y_scale
-        if not np.all(np.isfinite(error)):
-            return np.full(error.size, 1e6)
-        flat: FloatArray = error.ravel()
+            for e, (ue, ye) in enumerate(zip(us, ys, strict=True)):
+                start = xs[e * n : (e + 1) * n]
+                if with_k:
+                    states = propagate(A - K @ C, ue @ (B - K @ D).T + ye @ K.T, start)
+                else:
+                    states = propagate(A, ue @ B.T, start)
+                errors.append(((ye - states @ C.T - ue @ D.T) / y_scale).ravel())
+        flat: FloatArray = np.concatenate(errors)
+        if not np.all(np.isfinite(flat)):
+            return np.full(flat.size, 1e6)
         return flat
 
     r0 = residual(theta0)
@@ -262,7 +271,7 @@ def refine(
     size = r0.size
     return Refinement(
         model=refined,
-        x0=np.asarray(xs, dtype=float),
+        x0=[np.asarray(xs[e * n : (e + 1) * n], dtype=float) for e in range(n_exp)],
         cost_before=float(np.sum(r0**2) / size),
         cost_after=float(np.sum(residual(theta) ** 2) / size),
         iterations=int(result.nfev),

@@ -117,27 +117,41 @@ def first_order_scan(
     return out[:, :, 0] if squeeze else out
 
 
-def filter_shared(poles: ComplexArray, u: np.ndarray) -> np.ndarray:
-    """The same signals through every pole: ``xi_q[k+1] = poles_q xi_q[k] + u[k]``, ``xi[0] = 0``.
+def filter_shared_parts(
+    poles: ComplexArray, u: np.ndarray
+) -> list[tuple[np.ndarray, np.ndarray | None]]:
+    """The same real signals through every pole: ``(Re xi_q, Im xi_q)`` per pole, each (N, c).
+
+    ``xi_q[k+1] = poles_q xi_q[k] + u[k]``, ``xi_q[0] = 0``. Real signals through complex poles
+    need only real matrix products (batched over blocks, so the result comes out time-first),
+    and no complex array of the full size is formed. ``Im xi_q`` is ``None`` for a real pole.
 
     Parameters
     ----------
     poles : ndarray, shape (r,)
         One pole per recursion.
     u : ndarray, shape (N, c)
-        Signals fed to every recursion.
-
-    Returns
-    -------
-    ndarray, shape (N, r, c)
-        All poles in one matrix product per block row.
+        Real signals fed to every recursion (``xi[0] = 0``).
     """
-    lam = np.asarray(poles)
-    r, c = lam.size, u.shape[1]
-    u_blocks, n_samples = _blocks(u)  # (blocks, BLOCK, c)
-    blocks = u_blocks.shape[0]
-    columns = np.ascontiguousarray(u_blocks.transpose(1, 0, 2)).reshape(BLOCK, blocks * c)
-    T = _toeplitz(lam).reshape(r * BLOCK, BLOCK)
-    local = _matmul(T, columns).reshape(r, BLOCK, blocks, c)
-    last = np.broadcast_to(u_blocks[:, -1][None], (r, blocks, c))
-    return _finish(lam, local, last, None, n_samples)
+    lam = np.asarray(poles, dtype=complex)
+    u_blocks, n_samples = _blocks(np.asarray(u, dtype=float))  # (blocks, BLOCK, c)
+    T = _toeplitz(lam)
+    powers = lam[:, None] ** np.arange(BLOCK)[None, :]  # (r, BLOCK)
+    parts: list[tuple[np.ndarray, np.ndarray | None]] = []
+    for q, pole in enumerate(lam):
+        is_complex = abs(pole.imag) > 0.0
+        re = np.matmul(np.ascontiguousarray(T[q].real), u_blocks)  # (blocks, BLOCK, c)
+        im = np.matmul(np.ascontiguousarray(T[q].imag), u_blocks) if is_complex else None
+        if u_blocks.shape[0] > 1:
+            last = re[:, -1] + (1j * im[:, -1] if im is not None else 0.0)
+            ends = pole * last + u_blocks[:, -1]  # state right after each block
+            starts = first_order_scan(np.array([pole**BLOCK]), ends[:, None, :])[:, 0, :]
+            p_re, p_im = powers[q].real[None, :, None], powers[q].imag[None, :, None]
+            s_re, s_im = starts.real[:, None, :], starts.imag[:, None, :]
+            re += p_re * s_re - p_im * s_im
+            if im is not None:
+                im += p_re * s_im + p_im * s_re
+        flat_re = re.reshape(-1, re.shape[2])[:n_samples]
+        flat_im = None if im is None else im.reshape(-1, im.shape[2])[:n_samples]
+        parts.append((flat_re, flat_im))
+    return parts

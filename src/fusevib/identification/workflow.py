@@ -50,7 +50,7 @@ class Identified:
 
 
 def identify_signals(
-    signals: TimeSignals,
+    records: Sequence[TimeSignals],
     inputs: Sequence[str],
     outputs: Sequence[str],
     *,
@@ -60,15 +60,26 @@ def identify_signals(
     max_order: int = 20,
     feedthrough: bool = False,
     refine_criterion: Criterion | None = None,
-    source: str = "DATA",
+    sources: Sequence[str] = (),
 ) -> Identified:
-    """Identify a model from named columns of ``signals`` and describe how it was made."""
+    """Identify one model from named columns of one or several records (experiments).
+
+    Every record must have the same sample time; each gets its own initial state.
+    """
     overlap = sorted(set(inputs) & set(outputs))
     if overlap:
         raise ValidationError(f"--output: {overlap[0]!r} is also an input")
-    u = columns(signals, inputs, "--input", source)
-    y = columns(signals, outputs, "--output", source)
-    dt = signals.dt
+    names = list(sources) or [f"record {i + 1}" for i in range(len(records))]
+    us = [columns(r, inputs, "--input", src) for r, src in zip(records, names, strict=True)]
+    ys = [columns(r, outputs, "--output", src) for r, src in zip(records, names, strict=True)]
+    dt = records[0].dt
+    for record, src in zip(records[1:], names[1:], strict=True):
+        if abs(record.dt - dt) > 1e-6 * dt:
+            raise ValidationError(
+                f"DATA: {src} is sampled every {record.dt:.6g} s, {names[0]} every {dt:.6g} s; "
+                "resample one of them first"
+            )
+    first = records[0]
     estimator = SubspaceID(
         order="auto" if order is None else order,
         method=method,
@@ -76,15 +87,15 @@ def identify_signals(
         max_order=max_order,
         feedthrough=feedthrough,
     ).fit(
-        u,
-        y,
+        us,
+        ys,
         dt=dt,
         input_names=inputs,
         output_names=outputs,
-        input_units=tuple(signals.units[signals.names.index(n)] for n in inputs),
-        output_units=tuple(signals.units[signals.names.index(n)] for n in outputs),
+        input_units=tuple(first.units[first.names.index(n)] for n in inputs),
+        output_units=tuple(first.units[first.names.index(n)] for n in outputs),
     )
-    model, x0 = estimator.model_, estimator.x0_[0]
+    model, x0 = estimator.model_, estimator.x0_
     provenance: dict[str, Any] = {
         "tool": f"fusevib {__version__}",
         "method": method.value,
@@ -92,15 +103,15 @@ def identify_signals(
         "order_chosen": "auto" if order is None else "given",
         "horizon": {"past": estimator.horizon_[0], "future": estimator.horizon_[1]},
         "feedthrough": feedthrough,
-        "data": source,
-        "n_samples": signals.n_samples,
+        "data": names,
+        "n_samples": [r.n_samples for r in records],
         "singular_values": [
             float(v) for v in estimator.singular_values_[: 2 * estimator.order_ + 10]
         ],
         "fit_percent_estimation": estimator.fit_percent_,
     }
     if refine_criterion is not None:
-        result = refine(model, u, y, criterion=refine_criterion, x0=x0)
+        result = refine(model, us, ys, criterion=refine_criterion, x0=x0 if len(us) > 1 else x0[0])
         model, x0 = result.model, result.x0
         provenance["refinement"] = {
             "criterion": refine_criterion.value,
@@ -109,11 +120,11 @@ def identify_signals(
             "evaluations": result.iterations,
             "converged": result.converged,
         }
-        y_hat, _ = simulate_model(model, u, x0)
+        y_hat, _ = simulate_model(model, us[0], x0[0])
         provenance["fit_percent_estimation"] = dict(
-            zip(outputs, map(float, fit_percent(y, y_hat)), strict=True)
+            zip(outputs, map(float, fit_percent(ys[0], y_hat)), strict=True)
         )
-    # The estimation record's initial state is not stored: validation data start elsewhere.
+    # The estimation records' initial states are not stored: validation data start elsewhere.
     stored = StoredModel(model=model, x0=None, provenance=provenance)
     return Identified(stored=stored, estimator=estimator, refined=refine_criterion is not None)
 
