@@ -114,7 +114,7 @@ def random_case(n_inputs: int, seed: int) -> Case:
         u_val,
         y_val,
         8,
-        20,
+        10,  # SIPPY's default (20) already reaches the noise floor; 10 is as good and faster
     )
 
 
