@@ -23,6 +23,7 @@ from fusevib.loads.deterministic import SineLoad
 from fusevib.presets import SineReading, thesis_3dof, thesis_eq_2_26_state_space
 from fusevib.report import plots
 from fusevib.report import thesis_values as thesis
+from fusevib.report.chapter2_identification import identification_section
 
 
 @dataclass
@@ -365,6 +366,12 @@ def run_chapter2(
             "implied_damping_matrix_max_asymmetry_n_s_per_m": asymmetry,
         },
     }
+    id_rows, id_figures, id_metrics, id_notes = identification_section(
+        preset, figures_dir, dt=dt, quick=quick, row=comparison_row, progress=progress
+    )
+    rows.extend(id_rows)
+    result.figures.extend(id_figures)
+    result.metrics["identification"] = id_metrics
     result.notes = [
         "Eq. 2.7 prints mode shapes [1, 1, 1], [1, 0, -1], [1, -0.4, 1]; the modes of the "
         "thesis's own M and K are [1, 2.478, 1], [1, 0, -1], [1, -0.161, 1] (its "
@@ -380,5 +387,6 @@ def run_chapter2(
         + ", ".join(f"{z:.4f}" for z in printed_zeta)
         + " instead of 0.05. fusevib uses the symmetric modal damping C = M X diag(2 zeta omega) X^T M.",
         "Eq. 2.17 uses decay rates of 2 % damping while Eqs. 2.19-2.21 use 5 %.",
+        *id_notes,
     ]
     return result

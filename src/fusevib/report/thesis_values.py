@@ -63,3 +63,25 @@ def eq_2_23_fuselage_sine(t: np.ndarray) -> np.ndarray:
         np.exp(-5.9984 * t) * (2.6325e-5 * np.cos(119.8178 * t) + 1.3719e-6 * np.sin(119.8178 * t))
         - 2.6325e-7
     )
+
+
+# Section "System Identification State Space Model": MATLAB n4sid models from the wing
+# displacements to the fuselage displacement (continuous time, as printed), and their fit.
+EQ_2_27_A_STEP_MODEL = (
+    (-34.91, -134.1, 6.721, 82.42),
+    (21.82, 30.33, 7.237, 41.23),
+    (202.5, -38.84, -1351.0, -2.524e4),
+    (2.411, 1.877, 1410.0, -710.3),
+)
+EQ_2_28_A_SINE_MODEL = ((-28.57, -56.88), (47.23, 24.63))
+IDENTIFIED_FIT_PERCENT = 99.5  # "fits of 99.5% in both cases"
+
+# Eq. 2.31: the frequency-domain model (forces on both wings -> x1, x2, x3), A as printed.
+EQ_2_31_A_FRF_MODEL = (
+    (-3.185, -35.05, 0.4014, 0.3619, 0.01251, 0.03344),
+    (33.39, -0.2711, -0.1433, -0.1273, -0.007432, -0.01493),
+    (2.468, -7.582, -10.3, 101.6, -0.9093, 0.9107),
+    (12.95, -14.22, -124.1, 0.2526, -1.205, -0.7821),
+    (1.396, 7.185, 20.59, 22.06, -10.22, -94.12),
+    (14.97, -22.26, -35.05, 2.095, 128.2, -0.02665),
+)
