@@ -9,6 +9,7 @@ Example
 from __future__ import annotations
 
 import enum
+import warnings
 from collections.abc import Sequence
 from typing import Any, Literal
 
@@ -18,10 +19,12 @@ from fusevib.core.exceptions import NotFittedError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar
 from fusevib.identification.experiments import Experiments, as_experiments
+from fusevib.identification.initial_state import estimate_initial_state
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import simulate_model
 from fusevib.identification.subspace import (
     Projection,
+    StabilityWarning,
     SubspaceEstimate,
     SubspaceMethod,
     order_from_singular_values,
@@ -213,14 +216,7 @@ class SubspaceID:
         validation: dict[int, float] | None = None
         if order is None and criterion is OrderCriterion.VALIDATION:
             order, validation = self._order_by_validation(data, method, past, future, largest)
-        projection = project(
-            data,
-            method=method,
-            past=past,
-            future=future,
-            max_order=largest,
-            feedthrough=self.feedthrough,
-        )
+        projection = self._project(data, method, past, future, largest)
         if order is None:
             order = order_from_singular_values(
                 projection.canonical_correlations,
@@ -248,6 +244,23 @@ class SubspaceID:
         )
         return self
 
+    def _project(
+        self,
+        data: Experiments,
+        method: SubspaceMethod,
+        past: int | None,
+        future: int | None,
+        largest: int,
+    ) -> Projection:
+        return project(
+            data,
+            method=method,
+            past=past,
+            future=future,
+            max_order=largest,
+            feedthrough=self.feedthrough,
+        )
+
     def _realise(self, data: Experiments, projection: Projection, order: int) -> SubspaceEstimate:
         return realise(
             data,
@@ -268,28 +281,21 @@ class SubspaceID:
         largest: int,
     ) -> tuple[int, dict[int, float]]:
         train, held_u, held_y = _split(data)
-        projection = project(
-            train,
-            method=method,
-            past=past,
-            future=future,
-            max_order=largest,
-            feedthrough=self.feedthrough,
-        )
+        projection = self._project(train, method, past, future, largest)
         fits: dict[int, float] = {}
         for candidate in range(1, largest + 1):
-            est = realise(
-                train,
-                projection,
-                candidate,
-                feedthrough=self.feedthrough,
-                noise_model=False,
-                estimate_x0=True,
-                stable=True,
-            )
+            with warnings.catch_warnings():  # candidates are exploratory; the chosen one warns
+                warnings.simplefilter("ignore", StabilityWarning)
+                est = realise(
+                    train,
+                    projection,
+                    candidate,
+                    feedthrough=self.feedthrough,
+                    noise_model=False,
+                    estimate_x0=True,
+                    stable=True,
+                )
             model = StateSpaceModel(est.A, est.B, est.C, est.D, dt=1.0)
-            from fusevib.identification.initial_state import estimate_initial_state
-
             x0 = estimate_initial_state(model, held_u, held_y)
             y_hat, _ = simulate_model(model, held_u, x0)
             fits[candidate] = float(np.mean(fit_percent(held_y, y_hat)))

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array
+from fusevib.core.validation import ArrayInput, FloatArray
 from fusevib.identification.linalg import lstsq
-from fusevib.identification.simulation import propagate, simulate_model
+from fusevib.identification.simulation import io_arrays, propagate, simulate_model
 
 
 def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput) -> FloatArray:
@@ -26,8 +26,7 @@ def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput)
     -------
     ndarray, shape (n_states,)
     """
-    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
-    y_arr = as_signal_array(y, "y", n_channels=model.n_outputs)
+    u_arr, y_arr = io_arrays(model, u, y)
     y_zero, _ = simulate_model(model, u_arr)
     n, N = model.n_states, u_arr.shape[0]
     # Free response to each unit initial state: x[k] = A^k e_r, y = C x.

@@ -14,7 +14,7 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 from fusevib.identification.initial_state import estimate_initial_state
-from fusevib.identification.simulation import predict_model, simulate_model
+from fusevib.identification.simulation import io_arrays, predict_model, simulate_model
 
 
 def fit_percent(y: ArrayInput, y_hat: ArrayInput) -> FloatArray:
@@ -92,8 +92,7 @@ def compare(
     estimate_x0 : bool, default False
         Estimate the initial state by least squares on this record (overrides ``x0``).
     """
-    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
-    y_arr = as_signal_array(y, "y", n_channels=model.n_outputs)
+    u_arr, y_arr = io_arrays(model, u, y)
     if estimate_x0:
         start = estimate_initial_state(model, u_arr, y_arr)
     elif x0 is not None:

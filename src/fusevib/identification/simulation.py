@@ -61,6 +61,19 @@ def _propagate_loop(A: FloatArray, forcing: FloatArray, x0: FloatArray) -> Float
     return states
 
 
+def io_arrays(
+    model: StateSpaceModel, u: ArrayInput, y: ArrayInput
+) -> tuple[FloatArray, FloatArray]:
+    """``u`` and ``y`` checked against the model's channels and against each other's length."""
+    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
+    y_arr = as_signal_array(y, "y", n_channels=model.n_outputs)
+    if y_arr.shape[0] != u_arr.shape[0]:
+        raise ValidationError(
+            f"y: expected {u_arr.shape[0]} samples like u, got {y_arr.shape[0]} samples"
+        )
+    return u_arr, y_arr
+
+
 def _discrete(model: StateSpaceModel) -> None:
     if model.dt is None:
         raise ValidationError("model: expected a discrete-time model (dt set), got continuous time")
@@ -130,12 +143,7 @@ def predict_model(
     _discrete(model)
     if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
         raise ValidationError(f"steps: expected an integer >= 1, got {steps!r}")
-    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
-    y_arr = as_signal_array(y, "y", n_channels=model.n_outputs)
-    if y_arr.shape[0] != u_arr.shape[0]:
-        raise ValidationError(
-            f"y: expected {u_arr.shape[0]} samples like u, got {y_arr.shape[0]} samples"
-        )
+    u_arr, y_arr = io_arrays(model, u, y)
     y_sim, x_sim = simulate_model(model, u_arr, x0)
     if model.K is None:
         return y_sim

@@ -196,7 +196,7 @@ def identification_section(
         "singular). fusevib identifies from random wing forces and validates on the thesis's "
         f"step and sine cases: order {estimator.order_}, "
         f"{modes.natural_frequencies_hz[0] * 2 * np.pi:.4f} rad/s (exact {exact_wn:.4f}), "
-        f"validation fit {fits['step']:.3f} % (step) and {fits['sine']:.3f} % (sine).",
+        f"validation fit {fits['step']:.4f} % (step) and {fits['sine']:.4f} % (sine).",
         "The thesis's FRF model (Eq. 2.31) puts the modes at "
         + ", ".join(f"{w / (2 * np.pi):.3f}" for w in printed_frf_wn)
         + " Hz, 1-6 % below the model's own 5.497, 18.550, 19.093 Hz.",
