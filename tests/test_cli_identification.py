@@ -12,6 +12,7 @@ import pytest
 from fusevib.cli import main
 from fusevib.io.tables import write_columns_csv
 
+from .conftest import symmetric_3dof_eigenvalues
 from .identification.conftest import DT_3DOF_S, noisy, three_dof
 
 
@@ -274,3 +275,38 @@ def test_several_data_files_are_experiments_identified_together(
     assert summary["n_samples"] == [8000, 8000]
     code, out, _ = run(["compare", str(model), str(validation), "--json"], capsys)
     assert json.loads(out)["fit_percent"]["z"] > 97.0
+
+
+def test_identify_reports_the_modes_and_can_skip_the_noise_model(
+    tmp_path: Path, records: tuple[Path, Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    estimation, _ = records
+    model = tmp_path / "m.json"
+    code, out, err = run(
+        [
+            "identify",
+            str(estimation),
+            "--input",
+            "F1,F3",
+            "--output",
+            "z",
+            "--no-noise-model",
+            "--order-criterion",
+            "validation",
+            "--max-order",
+            "8",
+            "--json",
+            "--out",
+            str(model),
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["order_chosen"] == "auto (validation)"
+    assert json.loads(model.read_text())["K"] is None
+    # The symmetric modes of the chain (closed form, tests/conftest.py), seen at the fuselage.
+    expected_hz = np.sqrt(symmetric_3dof_eigenvalues()[[0, 2]]) / (2 * np.pi)
+    found = [m["natural_frequency_hz"] for m in summary["modal_parameters"]]
+    assert np.allclose(found, expected_hz, rtol=1e-3)
+    assert all(abs(m["damping_ratio"] - 0.05) < 0.005 for m in summary["modal_parameters"])

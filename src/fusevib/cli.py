@@ -307,6 +307,13 @@ class IdentifyMethod(enum.StrEnum):
     cva = "cva"
 
 
+class OrderCriterionOption(enum.StrEnum):
+    """How ``--order auto`` chooses."""
+
+    singular_values = "singular-values"
+    validation = "validation"
+
+
 class RefineCriterion(enum.StrEnum):
     """What ``--refine`` minimises."""
 
@@ -387,9 +394,23 @@ def identify(
     max_order: Annotated[
         int, typer.Option("--max-order", help="Largest order 'auto' considers.")
     ] = 20,
+    order_criterion: Annotated[
+        OrderCriterionOption,
+        typer.Option(
+            "--order-criterion",
+            help="How --order auto chooses: canonical correlations above the noise floor, "
+            "or the held-out simulation fit.",
+        ),
+    ] = OrderCriterionOption.singular_values,
     feedthrough: Annotated[
         bool, typer.Option("--feedthrough", help="Estimate a direct input-output term D.")
     ] = False,
+    noise_model: Annotated[
+        bool,
+        typer.Option(
+            "--noise-model/--no-noise-model", help="Estimate the innovation gain K (Kalman)."
+        ),
+    ] = True,
     refine: Annotated[
         bool, typer.Option("--refine", help="Refine by prediction-error minimisation.")
     ] = False,
@@ -407,6 +428,7 @@ def identify(
 
     Example: fusevib identify data.csv --input F1,F2 --output z --order auto --out model.json
     """
+    from fusevib.identification.estimator import OrderCriterion
     from fusevib.identification.pem import Criterion
     from fusevib.identification.subspace import SubspaceMethod
     from fusevib.identification.workflow import identify_signals, parse_names
@@ -433,6 +455,8 @@ def identify(
         horizon=horizon,
         max_order=max_order,
         feedthrough=feedthrough,
+        noise_model=noise_model,
+        order_criterion=OrderCriterion(order_criterion.value),
         refine_criterion=Criterion(criterion.value) if refine else None,
         sources=[path.name for path in data],
     )
@@ -450,6 +474,11 @@ def identify(
     )
     for name, value in summary["fit_percent_estimation"].items():
         table.add_row(f"fit % on estimation data: {name}", f"{value:.2f}")
+    for k, mode in enumerate(summary["modal_parameters"], start=1):
+        table.add_row(
+            f"mode {k}: frequency (Hz), damping ratio",
+            f"{mode['natural_frequency_hz']:.4f}, {mode['damping_ratio']:.4f}",
+        )
     _console().print(table)
 
 

@@ -10,7 +10,8 @@ from fusevib import __version__
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.core.validation import FloatArray
-from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.conversion import modal_parameters
+from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.metrics import Comparison, compare, fit_percent
 from fusevib.identification.pem import Criterion, refine
 from fusevib.identification.simulation import simulate_model
@@ -59,6 +60,8 @@ def identify_signals(
     horizon: int | None = None,
     max_order: int = 20,
     feedthrough: bool = False,
+    noise_model: bool = True,
+    order_criterion: OrderCriterion = OrderCriterion.SINGULAR_VALUES,
     refine_criterion: Criterion | None = None,
     sources: Sequence[str] = (),
 ) -> Identified:
@@ -86,6 +89,8 @@ def identify_signals(
         horizon=horizon,
         max_order=max_order,
         feedthrough=feedthrough,
+        noise_model=noise_model,
+        order_criterion=order_criterion,
     ).fit(
         us,
         ys,
@@ -100,7 +105,8 @@ def identify_signals(
         "tool": f"fusevib {__version__}",
         "method": method.value,
         "order": estimator.order_,
-        "order_chosen": "auto" if order is None else "given",
+        "order_chosen": "given" if order is not None else f"auto ({order_criterion.value})",
+        "noise_model": noise_model,
         "horizon": {"past": estimator.horizon_[0], "future": estimator.horizon_[1]},
         "feedthrough": feedthrough,
         "data": names,
@@ -124,6 +130,11 @@ def identify_signals(
         provenance["fit_percent_estimation"] = dict(
             zip(outputs, map(float, fit_percent(ys[0], y_hat)), strict=True)
         )
+    modes = modal_parameters(model)
+    provenance["modal_parameters"] = [
+        {"natural_frequency_hz": float(f), "damping_ratio": float(z)}
+        for f, z in zip(modes.natural_frequencies_hz, modes.damping_ratios, strict=True)
+    ]
     # The estimation records' initial states are not stored: validation data start elsewhere.
     stored = StoredModel(model=model, x0=None, provenance=provenance)
     return Identified(stored=stored, estimator=estimator, refined=refine_criterion is not None)
