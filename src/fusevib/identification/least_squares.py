@@ -22,7 +22,7 @@ import scipy.linalg
 
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.validation import FloatArray
-from fusevib.identification.recursion import filter_shared_parts
+from fusevib.core.recursion import filter_shared_parts
 from fusevib.identification.simulation import MODAL_CONDITION_LIMIT
 
 

@@ -2,10 +2,10 @@
 
 The state recursion ``x[k+1] = A x[k] + g[k]`` is run in the modal coordinates of ``A``
 (``A = V diag(lambda) V^-1``), where it splits into ``n`` first-order recursions run by a
-blocked scan in matrix products (:mod:`fusevib.identification.recursion`). This is tens of
+blocked scan in matrix products (:mod:`fusevib.core.recursion`). This is tens of
 times faster than a Python loop over samples (``scipy.signal.dlsim``) and exact to rounding.
 A defective or nearly defective ``A`` (eigenvector matrix condition number above 1e8) falls
-back to the plain loop.
+back to the matrix-power scan :func:`fusevib.core.recursion.linear_scan`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import numpy as np
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
-from fusevib.identification.recursion import first_order_scan
+from fusevib.core.recursion import first_order_scan, linear_scan
 
 #: Above this eigenvector condition number the modal recursion is not trusted.
 MODAL_CONDITION_LIMIT = 1e8
@@ -44,20 +44,11 @@ def propagate(A: FloatArray, forcing: FloatArray, x0: FloatArray | None = None) 
         return np.zeros((forcing.shape[0], 0))
     eigenvalues, V = np.linalg.eig(A)
     if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
-        return _propagate_loop(A, forcing, x0)
+        return linear_scan(A, forcing, x0)
     modal_forcing = np.linalg.solve(V, forcing.T.astype(complex)).T
     xi0 = np.linalg.solve(V, x0.astype(complex))
     xi = first_order_scan(eigenvalues, modal_forcing, xi0)
     states: FloatArray = (xi @ V.T).real
-    return states
-
-
-def _propagate_loop(A: FloatArray, forcing: FloatArray, x0: FloatArray) -> FloatArray:
-    states = np.empty((forcing.shape[0], A.shape[0]))
-    x = x0.astype(float)
-    for k in range(forcing.shape[0]):
-        states[k] = x
-        x = A @ x + forcing[k]
     return states
 
 

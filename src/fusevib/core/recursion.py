@@ -155,3 +155,50 @@ def filter_shared_parts(
         flat_im = None if im is None else im.reshape(-1, im.shape[2])[:n_samples]
         parts.append((flat_re, flat_im))
     return parts
+
+
+def linear_scan(
+    Phi: np.ndarray, forcing: np.ndarray, initial: np.ndarray | None = None
+) -> np.ndarray:
+    """States of ``x[k+1] = Phi x[k] + forcing[k]``, ``x[0] = initial``, for any square ``Phi``.
+
+    The blocked scan with matrix powers instead of scalar ones: inside a block the response
+    from a zero start is one product with the block-Toeplitz matrix of ``Phi^j``; the block
+    starts are carried by ``s[b+1] = Phi^BLOCK s[b] + end[b]``. Unlike the modal scan it needs
+    no eigen-decomposition, so defective ``Phi`` (repeated poles) are fine. Cost grows with
+    ``n^2`` per sample: meant for small ``n`` (filters, up to a few tens of states).
+
+    Parameters
+    ----------
+    Phi : ndarray, shape (n, n)
+    forcing : ndarray, shape (N, n)
+    initial : ndarray, shape (n,), optional
+
+    Returns
+    -------
+    ndarray, shape (N, n)
+    """
+    n = Phi.shape[0]
+    g_blocks, n_samples = _blocks(forcing)  # (blocks, BLOCK, n)
+    blocks = g_blocks.shape[0]
+    powers = np.empty((BLOCK + 1, n, n))
+    powers[0] = np.eye(n)
+    for j in range(1, BLOCK + 1):
+        powers[j] = Phi @ powers[j - 1]
+    # T[i, :, l, :] = Phi^(i-1-l) for l < i.
+    T = np.zeros((BLOCK, n, BLOCK, n))
+    for i in range(1, BLOCK):
+        for lag in range(i):
+            T[i, :, lag, :] = powers[i - 1 - lag]
+    T2 = T.reshape(BLOCK * n, BLOCK * n)
+    local = (T2 @ g_blocks.reshape(blocks, BLOCK * n).T).T.reshape(blocks, BLOCK, n)
+    ends = local[:, -1] @ Phi.T + g_blocks[:, -1]  # state right after each block, zero start
+    starts = np.empty((blocks, n))
+    starts[0] = 0.0 if initial is None else initial
+    step = powers[BLOCK]
+    for b in range(blocks - 1):
+        starts[b + 1] = step @ starts[b] + ends[b]
+    # x[b, i] = local[b, i] + Phi^i s[b]
+    local += np.einsum("ijk,bk->bij", powers[:BLOCK], starts)
+    out: np.ndarray = local.reshape(blocks * BLOCK, n)[:n_samples]
+    return out

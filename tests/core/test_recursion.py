@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from fusevib.identification.recursion import BLOCK, filter_shared_parts, first_order_scan
+from fusevib.core.recursion import BLOCK, filter_shared_parts, first_order_scan, linear_scan
 
 
 def loop(poles: np.ndarray, forcing: np.ndarray, initial: np.ndarray) -> np.ndarray:
@@ -48,3 +48,17 @@ def test_two_dimensional_forcing_keeps_its_shape(rng: np.random.Generator) -> No
     assert np.allclose(
         got, loop(np.array([0.5, 0.9]), forcing[:, :, None], np.zeros((2, 1)))[:, :, 0].real
     )
+
+
+@pytest.mark.parametrize("n_samples", [1, BLOCK, 5 * BLOCK + 3])
+def test_linear_scan_handles_a_defective_matrix(n_samples: int, rng: np.random.Generator) -> None:
+    Phi = np.array([[0.9, 1.0, 0.0], [0.0, 0.9, 0.2], [0.0, 0.0, -0.5]])  # Jordan block at 0.9
+    forcing = rng.standard_normal((n_samples, 3))
+    initial = rng.standard_normal(3)
+    expected = np.empty((n_samples, 3))
+    state = initial.copy()
+    for k in range(n_samples):
+        expected[k] = state
+        state = Phi @ state + forcing[k]
+    got = linear_scan(Phi, forcing, initial)
+    assert np.allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
