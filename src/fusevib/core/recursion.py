@@ -171,8 +171,11 @@ def linear_scan(
     Parameters
     ----------
     Phi : ndarray, shape (n, n)
+        Transition matrix.
     forcing : ndarray, shape (N, n)
+        Per-sample input to the states.
     initial : ndarray, shape (n,), optional
+        ``x[0]``; zero by default.
 
     Returns
     -------

@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.recursion import first_order_scan, linear_scan
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
-from fusevib.core.recursion import first_order_scan, linear_scan
 
 #: Above this eigenvector condition number the modal recursion is not trusted.
 MODAL_CONDITION_LIMIT = 1e8
