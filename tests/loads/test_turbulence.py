@@ -159,3 +159,33 @@ def test_seeded_and_validated() -> None:
         generate(field, duration_s=1.0, dt=0.01, seed=-1)
     with pytest.raises(ValidationError, match="dt: expected at most the duration"):
         generate(field, duration_s=1.0, dt=2.0, seed=1)
+
+
+def test_a_changing_altitude_changes_the_turbulence_without_a_jump() -> None:
+    from fusevib.loads.turbulence import generate_profile
+
+    # 30 m, a climb, then 300 m: sigma_w = 0.1 W20 at both ends, sigma_u = sigma_w /
+    # (0.177 + 0.000823 h)^0.4 changes from 1.72 sigma_w to 1.00 sigma_w.
+    n = 400_000
+    dt = 0.05
+    k = np.arange(n)
+    ramp = np.clip((k - 0.45 * n) / (0.1 * n), 0.0, 1.0)
+    altitude = 30.0 + 270.0 * ramp
+    record = generate_profile(
+        altitude, np.full(n, 25.0), Severity.MODERATE, dt=dt, seed=1, wingspan_m=SPAN_M
+    )
+    low = low_altitude_field(30.0, 25.0, Severity.MODERATE, wingspan_m=SPAN_M)
+    high = low_altitude_field(300.0, 25.0, Severity.MODERATE, wingspan_m=SPAN_M)
+    first, second = record.values[: int(0.45 * n)], record.values[int(0.55 * n) :]
+    assert first[:, 0].std() == pytest.approx(low.sigma_u, rel=0.05)
+    assert second[:, 0].std() == pytest.approx(high.sigma_u, rel=0.05)
+    assert first[:, 2].std() == pytest.approx(low.sigma_w, rel=0.05)
+    # The filter states carry across the 1000-odd changes of condition: no step during the
+    # climb is out of the ordinary.
+    steps = np.abs(np.diff(record.values[:, 0]))
+    climb = slice(int(0.45 * n), int(0.55 * n))
+    assert steps[climb].max() < 1.5 * steps[: int(0.45 * n)].max()
+    with pytest.raises(ValidationError, match="airspeed: expected positive airspeeds"):
+        generate_profile(
+            [50.0, 60.0], [20.0, 0.0], Severity.LIGHT, dt=0.1, seed=0, wingspan_m=SPAN_M
+        )

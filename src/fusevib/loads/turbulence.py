@@ -49,7 +49,7 @@ import scipy.linalg
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.recursion import linear_scan
 from fusevib.core.signals import TimeSignals
-from fusevib.core.validation import FloatArray, as_scalar
+from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_vector
 
 FT = 0.3048  # m per ft
 KT = 1852.0 / 3600.0  # m/s per knot
@@ -343,15 +343,15 @@ def forming_filter(field: TurbulenceField) -> tuple[np.ndarray, np.ndarray, np.n
     ):
         a, bb, c = _unit_filter(shape, field.model)
         T = L / V
-        # G(T s) realised in physical time: A/T, B/T; H = sigma sqrt(T) G.
-        blocks.append((a / T, bb / T, sigma * math.sqrt(T) * c))
+        # H = sigma sqrt(T) G(T s), realised as (A/T, B/sqrt(T), sigma C): the states keep the
+        # unit filter's stationary covariance whatever T is, so a flight condition that
+        # changes over time changes the turbulence without a jump in its states.
+        blocks.append((a / T, bb / math.sqrt(T), sigma * c))
     t_p = 4.0 * b / (math.pi * V)
-    k_p = (
-        field.sigma_w
-        * math.sqrt(0.8 * math.pi / (V * field.length_w))
-        * (math.pi * field.length_w / (4.0 * b)) ** (1.0 / 6.0)
+    # Unit-variance first-order state, scaled by sigma_p at the output.
+    blocks.append(
+        (np.array([[-1.0 / t_p]]), np.array([[math.sqrt(2.0 / t_p)]]), np.array([[field.sigma_p]]))
     )
-    blocks.append((np.array([[-1.0 / t_p]]), np.array([[k_p / t_p]]), np.array([[1.0]])))
     n = sum(blk[0].shape[0] for blk in blocks) + 2  # + q and r filter states
     A = np.zeros((n, n))
     B = np.zeros((n, 4))
@@ -393,7 +393,7 @@ def _discretise(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np
 
 
 def generate(field: TurbulenceField, *, duration_s: float, dt: float, seed: int) -> TimeSignals:
-    """A seeded realisation of the six turbulence components.
+    """A seeded realisation of the six turbulence components at one flight condition.
 
     Parameters
     ----------
@@ -415,18 +415,94 @@ def generate(field: TurbulenceField, *, duration_s: float, dt: float, seed: int)
     step = as_scalar(dt, "dt", positive=True, unit="s")
     if step > T:
         raise ValidationError(f"dt: expected at most the duration ({T} s), got {step} s")
+    n_samples = math.floor(T / step + 1e-9) + 1
+    return _simulate([field], np.zeros(n_samples, dtype=int), step, seed)
+
+
+def generate_profile(
+    altitude_m: ArrayInput,
+    airspeed_m_s: ArrayInput,
+    severity: Severity,
+    *,
+    dt: float,
+    seed: int,
+    wingspan_m: float,
+    model: SpectrumModel = SpectrumModel.DRYDEN,
+    specification: Specification = Specification.MIL_F_8785C,
+) -> TimeSignals:
+    """Turbulence along a flight whose altitude and airspeed vary over time.
+
+    The flight condition is held over runs of samples in which altitude and airspeed stay
+    within 0.1 % (quantised on a logarithmic grid), and the exactly sampled filter of each run
+    continues from the states the previous run left: the states are normalised so that their
+    stationary statistics do not depend on the condition, and the turbulence follows the
+    changing scale lengths and intensities without jumps.
+
+    Parameters
+    ----------
+    altitude_m, airspeed_m_s : array_like, shape (n_samples,)
+        Height above ground (m) and true airspeed (m/s) at each sample.
+    severity : Severity
+        Light, moderate or severe.
+    dt : float
+        Sample time (s).
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    wingspan_m : float
+        Wing span (m).
+    model, specification
+        As :func:`low_altitude_field`.
+    """
+    h = np.array(as_vector(altitude_m, "altitude"), dtype=float)
+    V = np.array(as_vector(airspeed_m_s, "airspeed", length=h.size), dtype=float)
+    step = as_scalar(dt, "dt", positive=True, unit="s")
+    if np.any(V <= 0.0):
+        raise ValidationError("airspeed: expected positive airspeeds (m/s)")
+    if np.any(h <= 0.0):
+        raise ValidationError("altitude: expected positive altitudes (m)")
+    grid = np.round(np.log(np.column_stack([h, V])) / math.log(1.001)).astype(int)
+    change = np.concatenate([[True], np.any(np.diff(grid, axis=0) != 0, axis=1)])
+    run_index = np.cumsum(change) - 1
+    starts = np.flatnonzero(change)
+    fields = [
+        low_altitude_field(
+            float(h[i]),
+            float(V[i]),
+            severity,
+            wingspan_m=wingspan_m,
+            model=model,
+            specification=specification,
+        )
+        for i in starts
+    ]
+    return _simulate(fields, run_index, step, seed)
+
+
+def _simulate(
+    fields: list[TurbulenceField], run_index: np.ndarray, dt: float, seed: int
+) -> TimeSignals:
+    """Run the exactly sampled forming filters, one flight condition per run of samples."""
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValidationError(f"seed: expected a non-negative integer, got {seed!r}")
-    A, B, C = forming_filter(field)
-    Phi, Q = _discretise(A, B, step)
-    n_samples = math.floor(T / step + 1e-9) + 1
     rng = np.random.default_rng(seed)
-    stationary = scipy.linalg.solve_continuous_lyapunov(A, -B @ B.T)
-    x0 = _gaussian(stationary, rng, 1)[0]
-    noise = _gaussian(Q, rng, n_samples)
-    states = linear_scan(Phi, noise, x0)
-    time = step * np.arange(n_samples, dtype=float)
-    return TimeSignals(time=time, values=states @ C.T, names=COMPONENTS, units=UNITS)
+    n_samples = run_index.size
+    outputs = np.empty((n_samples, len(COMPONENTS)))
+    state: np.ndarray | None = None
+    bounds = np.flatnonzero(np.diff(run_index)) + 1
+    for run, (first, last) in enumerate(
+        zip(np.concatenate([[0], bounds]), np.concatenate([bounds, [n_samples]]), strict=True)
+    ):
+        A, B, C = forming_filter(fields[run])
+        Phi, Q = _discretise(A, B, dt)
+        if state is None:
+            stationary = scipy.linalg.solve_continuous_lyapunov(A, -B @ B.T)
+            state = _gaussian(stationary, rng, 1)[0]
+        noise = _gaussian(Q, rng, last - first)
+        states = linear_scan(Phi, noise, state)
+        outputs[first:last] = states @ C.T
+        state = Phi @ states[-1] + noise[-1]
+    time = dt * np.arange(n_samples, dtype=float)
+    return TimeSignals(time=time, values=outputs, names=COMPONENTS, units=UNITS)
 
 
 def _gaussian(covariance: np.ndarray, rng: np.random.Generator, count: int) -> np.ndarray:
