@@ -685,6 +685,110 @@ def gust_discrete(
     write_signals_csv(target, gust)
 
 
+predictor_app = typer.Typer(
+    name="predictor",
+    help="Fuselage predictor from wing sensors: fit it, evaluate it.",
+    no_args_is_help=True,
+)
+app.add_typer(predictor_app, name="predictor")
+
+
+@predictor_app.command("fit")
+def predictor_fit(
+    data: DataFilesArgument,
+    sensors: Annotated[
+        str, typer.Option("--sensors", help="Sensor column names, comma-separated.")
+    ],
+    outputs: Annotated[
+        str, typer.Option("--outputs", help="Fuselage column names, comma-separated.")
+    ],
+    out: Annotated[Path, typer.Option("--out", help="Predictor file to write (.json).")],
+    order: Annotated[str, typer.Option("--order", help="Model order or 'auto'.")] = "auto",
+    lead_samples: Annotated[
+        int, typer.Option("--lead-samples", help="Predict this many samples ahead.")
+    ] = 0,
+    max_order: Annotated[
+        int, typer.Option("--max-order", help="Largest order 'auto' considers.")
+    ] = 30,
+    json_output: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
+) -> None:
+    """Fit a fuselage predictor (sensors -> fuselage DOFs) on one or more records.
+
+    Example: fusevib predictor fit flight1.csv flight2.csv --sensors s1,s2 --outputs z,rx --out predictor.json
+    """
+    from fusevib.identification.workflow import columns, parse_names
+    from fusevib.io import check_writable
+    from fusevib.prediction import FuselagePredictor
+
+    target = check_writable(out, "--out")
+    if target.suffix.lower() != ".json":
+        raise FusevibError(f"--out: expected a .json file name, got {target.name!r}")
+    if lead_samples < 0:
+        raise FusevibError(f"--lead-samples: expected a non-negative integer, got {lead_samples}")
+    sensor_names = parse_names(sensors, "--sensors")
+    output_names = parse_names(outputs, "--outputs")
+    records = [_read_data(path) for path in data]
+    u = [columns(r, sensor_names, "--sensors", p.name) for r, p in zip(records, data, strict=True)]
+    y = [columns(r, output_names, "--outputs", p.name) for r, p in zip(records, data, strict=True)]
+    chosen = _order(order)
+    predictor = FuselagePredictor(
+        order="auto" if chosen is None else chosen, lead_samples=lead_samples, max_order=max_order
+    ).fit(u, y, dt=records[0].dt, sensor_names=sensor_names, output_names=output_names)
+    predictor.save(target)
+    summary = {
+        "order": predictor.order_,
+        "lead_time_s": predictor.lead_time_s_,
+        "fit_percent_training": predictor.fit_percent_,
+    }
+    if json_output:
+        typer.echo(json.dumps(summary))
+        return
+    table = Table(title=f"fuselage predictor -> {target}")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_row("order", str(predictor.order_))
+    table.add_row("lead (s)", f"{predictor.lead_time_s_:g}")
+    for name, value in predictor.fit_percent_.items():
+        table.add_row(f"fit % on training data: {name}", f"{value:.2f}")
+    _console().print(table)
+
+
+@predictor_app.command("eval")
+def predictor_eval(
+    predictor_file: Annotated[Path, typer.Argument(help="Predictor written by 'predictor fit'.")],
+    data: DataArgument,
+    json_output: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Fit (%) of a predictor's predictions on a record it was not fitted on.
+
+    Prints {"fit_percent": {output: value}, "lead_time_s": ...} with --json.
+
+    Example: fusevib predictor eval predictor.json validation.csv --json
+    """
+    from fusevib.identification.workflow import columns
+    from fusevib.prediction import FuselagePredictor
+
+    predictor = FuselagePredictor.load(predictor_file)
+    record = _read_data(data)
+    model = predictor.model_
+    if model.dt is None or abs(record.dt - model.dt) > 1e-6 * model.dt:
+        raise FusevibError(
+            f"DATA: sample time {record.dt:.6g} s differs from the predictor's dt = {model.dt} s"
+        )
+    u = columns(record, model.input_names, "predictor sensors", data.name)
+    y = columns(record, model.output_names, "predictor outputs", data.name)
+    fits = predictor.score(u, y)
+    if json_output:
+        typer.echo(json.dumps({"fit_percent": fits, "lead_time_s": predictor.lead_time_s_}))
+        return
+    table = Table(title=f"fit % of {predictor_file.name} on {data.name}")
+    table.add_column("output")
+    table.add_column("fit %", justify="right")
+    for name, value in fits.items():
+        table.add_row(name, f"{value:.2f}")
+    _console().print(table)
+
+
 @app.command()
 def reproduce(
     out: Annotated[Path, typer.Option("--out", help="Report directory.")] = Path("fusevib-report"),

@@ -102,7 +102,7 @@ class FuselagePredictor:
         sensor_names: Sequence[str] = (),
         output_names: Sequence[str] = FUSELAGE_DOFS,
         sensor_units: Sequence[str] = (),
-        output_units: Sequence[str] = FUSELAGE_UNITS,
+        output_units: Sequence[str] | None = None,
     ) -> FuselagePredictor:
         """Identify the sensors -> fuselage model.
 
@@ -115,7 +115,8 @@ class FuselagePredictor:
         dt : float
             Sample time (s).
         sensor_names, output_names, sensor_units, output_units : sequence of str
-            Channel names and units, stored with the model.
+            Channel names and units, stored with the model. The default output names and
+            units (x, y, z in m; rx, ry, rz in rad) apply to six outputs.
 
         Returns
         -------
@@ -149,9 +150,13 @@ class FuselagePredictor:
         shifted_y = [y[lead:] for y in ys]
         step = as_scalar(dt, "dt", positive=True, unit="s")
         n_out = ys[0].shape[1]
-        names, units = tuple(output_names), tuple(output_units)
+        names = tuple(output_names)
         if names == FUSELAGE_DOFS and n_out != len(FUSELAGE_DOFS):  # defaults fit 6 outputs only
-            names, units = (), ()
+            names = ()
+        if output_units is None:
+            units: tuple[str, ...] = FUSELAGE_UNITS if names == FUSELAGE_DOFS else ()
+        else:
+            units = tuple(output_units)
         estimator = SubspaceID(
             order=self.order,
             method=self.method,
@@ -228,6 +233,22 @@ class FuselagePredictor:
         y_hat = self.predict(u[: u.shape[0] - lead])
         fits = fit_percent(y[lead:], y_hat)
         return dict(zip(model.output_names, map(float, fits), strict=True))
+
+    @classmethod
+    def from_model(cls, model: StateSpaceModel, *, lead_samples: int = 0) -> FuselagePredictor:
+        """Wrap an existing discrete-time sensors -> fuselage model (e.g. identified elsewhere)."""
+        if model.dt is None:
+            raise ValidationError(
+                "model: expected a discrete-time model (dt set), got continuous time"
+            )
+        predictor = cls(order=model.n_states, lead_samples=lead_samples)
+        predictor.model_ = model
+        predictor.lead_samples_ = int(lead_samples)
+        predictor.lead_time_s_ = lead_samples * model.dt
+        predictor.order_ = model.n_states
+        predictor.fit_percent_ = {}
+        predictor._prepare()
+        return predictor
 
     # -------------------------------------------------------------- files
     def to_dict(self) -> dict[str, Any]:
