@@ -82,7 +82,7 @@ def main() -> None:
     agreement = np.max(np.abs(y_stream - predictor.predict(u[:2000])))
 
     print(f"60 sensors -> 6 outputs, order {ORDER}, {N_SAMPLES} samples; one run, best of 3")
-    print("| what | samples/s | ratio to fusevib batch |")
+    print("| what | samples/s | time / fusevib batch time |")
     print("|---|---|---|")
     for name, seconds in (
         ("fusevib `predict` (batch)", batch),
