@@ -21,6 +21,11 @@ from rich.console import Console
 from rich.table import Table
 
 from fusevib.core.exceptions import FusevibError, StageError
+from fusevib.identification.estimator import OrderCriterion
+from fusevib.identification.pem import Criterion
+from fusevib.identification.subspace import SubspaceMethod
+from fusevib.loads.gusts import GustDirection
+from fusevib.loads.turbulence import Severity, Specification, SpectrumModel
 
 if TYPE_CHECKING:
     from fusevib.core.signals import TimeSignals
@@ -299,28 +304,6 @@ def frf(
     write_columns_csv(target, header, np.column_stack(columns))
 
 
-class IdentifyMethod(enum.StrEnum):
-    """Subspace weighting."""
-
-    moesp = "moesp"
-    n4sid = "n4sid"
-    cva = "cva"
-
-
-class OrderCriterionOption(enum.StrEnum):
-    """How ``--order auto`` chooses."""
-
-    singular_values = "singular-values"
-    validation = "validation"
-
-
-class RefineCriterion(enum.StrEnum):
-    """What ``--refine`` minimises."""
-
-    simulation = "simulation"
-    prediction = "prediction"
-
-
 DataArgument = Annotated[
     Path,
     typer.Argument(
@@ -385,8 +368,8 @@ def identify(
         str, typer.Option("--order", help="Model order, or 'auto' (from the singular values).")
     ] = "auto",
     method: Annotated[
-        IdentifyMethod, typer.Option("--method", help="Subspace weighting.")
-    ] = IdentifyMethod.moesp,
+        SubspaceMethod, typer.Option("--method", help="Subspace weighting.")
+    ] = SubspaceMethod.MOESP,
     horizon: Annotated[
         int | None,
         typer.Option("--horizon", help="Past and future horizon (samples); default: ARX + AIC."),
@@ -395,13 +378,13 @@ def identify(
         int, typer.Option("--max-order", help="Largest order 'auto' considers.")
     ] = 20,
     order_criterion: Annotated[
-        OrderCriterionOption,
+        OrderCriterion,
         typer.Option(
             "--order-criterion",
             help="How --order auto chooses: canonical correlations above the noise floor, "
             "or the held-out simulation fit.",
         ),
-    ] = OrderCriterionOption.singular_values,
+    ] = OrderCriterion.SINGULAR_VALUES,
     feedthrough: Annotated[
         bool, typer.Option("--feedthrough", help="Estimate a direct input-output term D.")
     ] = False,
@@ -415,9 +398,9 @@ def identify(
         bool, typer.Option("--refine", help="Refine by prediction-error minimisation.")
     ] = False,
     criterion: Annotated[
-        RefineCriterion,
+        Criterion,
         typer.Option("--criterion", help="What --refine minimises."),
-    ] = RefineCriterion.simulation,
+    ] = Criterion.SIMULATION,
     json_output: Annotated[
         bool, typer.Option("--json", help="Print a JSON summary instead of a table.")
     ] = False,
@@ -428,9 +411,6 @@ def identify(
 
     Example: fusevib identify data.csv --input F1,F2 --output z --order auto --out model.json
     """
-    from fusevib.identification.estimator import OrderCriterion
-    from fusevib.identification.pem import Criterion
-    from fusevib.identification.subspace import SubspaceMethod
     from fusevib.identification.workflow import identify_signals, parse_names
     from fusevib.io import check_writable
     from fusevib.io.models import model_to_dict, write_model
@@ -451,13 +431,13 @@ def identify(
         inputs,
         outputs,
         order=chosen_order,
-        method=SubspaceMethod(method.value),
+        method=method,
         horizon=horizon,
         max_order=max_order,
         feedthrough=feedthrough,
         noise_model=noise_model,
-        order_criterion=OrderCriterion(order_criterion.value),
-        refine_criterion=Criterion(criterion.value) if refine else None,
+        order_criterion=order_criterion,
+        refine_criterion=criterion if refine else None,
         sources=[path.name for path in data],
     )
     write_model(target, result.stored)
@@ -551,35 +531,6 @@ gust_app = typer.Typer(
 app.add_typer(gust_app, name="gust")
 
 
-class TurbulenceModelOption(enum.StrEnum):
-    """Turbulence spectrum."""
-
-    dryden = "dryden"
-    vonkarman = "vonkarman"
-
-
-class SeverityOption(enum.StrEnum):
-    """MIL-F-8785C severity (W20 = 15, 30, 45 kt)."""
-
-    light = "light"
-    moderate = "moderate"
-    severe = "severe"
-
-
-class SpecificationOption(enum.StrEnum):
-    """Which document's conventions."""
-
-    mil_f_8785c = "mil-f-8785c"
-    mil_hdbk_1797 = "mil-hdbk-1797"
-
-
-class DirectionOption(enum.StrEnum):
-    """Up- or down-gust."""
-
-    up = "up"
-    down = "down"
-
-
 GustOut = Annotated[Path, typer.Option("--out", help="CSV file to write.")]
 GustDuration = Annotated[float, typer.Option("--duration", help="Record length (s).")]
 GustDt = Annotated[float, typer.Option("--dt", help="Sample time (s).")]
@@ -596,18 +547,18 @@ def gust_turbulence(
     duration: GustDuration,
     dt: GustDt,
     model: Annotated[
-        TurbulenceModelOption, typer.Option("--model", help="Spectrum shape.")
-    ] = TurbulenceModelOption.dryden,
+        SpectrumModel, typer.Option("--model", help="Spectrum shape.")
+    ] = SpectrumModel.DRYDEN,
     severity: Annotated[
-        SeverityOption, typer.Option("--severity", help="light, moderate or severe.")
-    ] = SeverityOption.moderate,
+        Severity, typer.Option("--severity", help="light, moderate or severe.")
+    ] = Severity.MODERATE,
     seed: Annotated[int, typer.Option("--seed", help="Random seed (non-negative).")] = 0,
     wingspan: Annotated[
         float, typer.Option("--wingspan", help="Wing span (m) for p, q, r; thesis UAV 3.65 m.")
     ] = 3.65,
     specification: Annotated[
-        SpecificationOption, typer.Option("--spec", help="Document conventions.")
-    ] = SpecificationOption.mil_f_8785c,
+        Specification, typer.Option("--spec", help="Document conventions.")
+    ] = Specification.MIL_F_8785C,
 ) -> None:
     """Low-altitude Dryden or von Karman turbulence (MIL-F-8785C): time, u, v, w, p, q, r.
 
@@ -617,22 +568,16 @@ def gust_turbulence(
     --severity moderate --duration 60 --dt 0.01 --seed 1 --out turb.csv
     """
     from fusevib.io import check_writable, write_signals_csv
-    from fusevib.loads.turbulence import (
-        Severity,
-        Specification,
-        SpectrumModel,
-        generate,
-        low_altitude_field,
-    )
+    from fusevib.loads.turbulence import generate, low_altitude_field
 
     target = check_writable(out, "--out")
     field = low_altitude_field(
         altitude,
         airspeed,
-        Severity(severity.value),
+        severity,
         wingspan_m=wingspan,
-        model=SpectrumModel(model.value),
-        specification=Specification(specification.value),
+        model=model,
+        specification=specification,
     )
     write_signals_csv(target, generate(field, duration_s=duration, dt=dt, seed=seed))
 
@@ -660,15 +605,15 @@ def gust_discrete(
     ] = 1.0,
     start: Annotated[float, typer.Option("--start", help="Time the gust is entered (s).")] = 0.0,
     direction: Annotated[
-        DirectionOption, typer.Option("--direction", help="Up- or down-gust.")
-    ] = DirectionOption.up,
+        GustDirection, typer.Option("--direction", help="Up- or down-gust.")
+    ] = GustDirection.UP,
 ) -> None:
     """A 1 - cos gust (CS/FAR 25.341 form): time, w (m/s, body axes, positive down).
 
     Example: fusevib gust discrete --gradient-length 20 --airspeed 25 --duration 5 --dt 0.01 --start 1 --out gust.csv
     """
     from fusevib.io import check_writable, write_signals_csv
-    from fusevib.loads.gusts import GustDirection, one_minus_cosine_gust
+    from fusevib.loads.gusts import one_minus_cosine_gust
 
     target = check_writable(out, "--out")
     gust = one_minus_cosine_gust(
@@ -680,7 +625,7 @@ def gust_discrete(
         altitude_m=altitude,
         alleviation=alleviation,
         start_s=start,
-        direction=GustDirection(direction.value),
+        direction=direction,
     )
     write_signals_csv(target, gust)
 
