@@ -25,6 +25,7 @@ from fusevib.core.exceptions import NotFittedError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
 from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.experiments import as_records
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import simulate_model
 from fusevib.identification.subspace import SubspaceMethod
@@ -125,16 +126,8 @@ class FuselagePredictor:
         lead = self.lead_samples
         if isinstance(lead, bool) or not isinstance(lead, int | np.integer) or lead < 0:
             raise ValidationError(f"lead_samples: expected a non-negative integer, got {lead!r}")
-        u_records = (
-            sensors if isinstance(sensors, list | tuple) and np.ndim(sensors[0]) == 2 else [sensors]
-        )
-        y_records = (
-            fuselage
-            if isinstance(fuselage, list | tuple) and np.ndim(fuselage[0]) == 2
-            else [fuselage]
-        )
-        us = [as_signal_array(u, "sensors") for u in u_records]
-        ys = [as_signal_array(y, "fuselage") for y in y_records]
+        us = [as_signal_array(u, "sensors") for u in as_records(sensors, "sensors")]
+        ys = [as_signal_array(y, "fuselage") for y in as_records(fuselage, "fuselage")]
         if len(us) != len(ys):
             raise ValidationError(
                 f"fuselage: expected {len(us)} records like sensors, got {len(ys)}"
