@@ -1,0 +1,95 @@
+"""The measurement chain after a patch: amplifier high-pass, gain, noise, ADC.
+
+A PVDF patch is a charge source in parallel with its capacitance ``C_p``; read by an
+amplifier of input resistance ``R`` (a voltage amplifier) or a charge amplifier with feedback
+``R_f C_f``, it forms a first-order high-pass of time constant ``tau`` (``R C_p`` or ``R_f C_f``):
+PVDF cannot hold a static strain. With the patch voltage held between samples, the sampled
+output is exact: ``y[k] = a y[k-1] + (u[k] - u[k-1])`` with ``a = exp(-dt / tau)`` (a step
+``du`` passes, then decays as ``exp(-t / tau)``), starting from rest.
+
+Then: ``sensitivity`` (V/V), additive white noise (seeded), saturation at ``+-full_scale``,
+and quantisation to ``2 full_scale / 2^bits`` steps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.recursion import first_order_scan
+from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array
+
+
+@dataclass(frozen=True)
+class MeasurementChain:
+    """Electronics between the patches and the recorded voltages.
+
+    Attributes
+    ----------
+    time_constant_s : float or None
+        High-pass time constant ``tau`` (s): ``R C_p``; ``None`` for the ideal open-circuit
+        voltage (no high-pass).
+    sensitivity : float
+        Gain (V/V).
+    noise_rms_v : float
+        White-noise RMS added after the gain (V).
+    full_scale_v : float or None
+        ADC input range ``+-full_scale`` (V); ``None``: no saturation.
+    bits : int or None
+        ADC resolution; ``None``: no quantisation (needs ``full_scale_v``).
+    seed : int
+        Seed of the noise.
+    """
+
+    time_constant_s: float | None = None
+    sensitivity: float = 1.0
+    noise_rms_v: float = 0.0
+    full_scale_v: float | None = None
+    bits: int | None = None
+    seed: int = 0
+
+    @classmethod
+    def from_circuit(
+        cls, capacitance_f: float, resistance_ohm: float, **kwargs: object
+    ) -> MeasurementChain:
+        """A chain whose high-pass comes from the patch capacitance and the input resistance."""
+        C = as_scalar(capacitance_f, "capacitance", positive=True, unit="F")
+        R = as_scalar(resistance_ohm, "resistance", positive=True, unit="ohm")
+        return cls(time_constant_s=R * C, **kwargs)  # type: ignore[arg-type]
+
+    def apply(self, voltages: ArrayInput, dt: float) -> FloatArray:
+        """Recorded voltages (n_samples, n_patches) from open-circuit ones, sampled every ``dt`` s."""
+        u = as_signal_array(voltages, "voltages")
+        step = as_scalar(dt, "dt", positive=True, unit="s")
+        y = np.array(u, dtype=float)
+        if self.time_constant_s is not None:
+            tau = as_scalar(self.time_constant_s, "time_constant_s", positive=True, unit="s")
+            a = math.exp(-step / tau)
+            du = np.diff(u, axis=0, prepend=np.zeros((1, u.shape[1])))  # from rest: du[0] = u[0]
+            # y[k] = a y[k-1] + du[k]: with xi[k+1] = a xi[k] + du[k], xi[0] = 0, y[k] = xi[k+1].
+            forcing = np.vstack([du, np.zeros((1, u.shape[1]))])
+            xi = first_order_scan(np.full(u.shape[1], a), forcing)
+            y = np.asarray(xi[1:], dtype=float)
+        y = self.sensitivity * y
+        if self.noise_rms_v < 0.0:
+            raise ValidationError(
+                f"noise_rms_v: expected a non-negative value, got {self.noise_rms_v}"
+            )
+        if self.noise_rms_v > 0.0:
+            rng = np.random.default_rng(self.seed)
+            y = y + self.noise_rms_v * rng.standard_normal(y.shape)
+        if self.full_scale_v is not None:
+            full = as_scalar(self.full_scale_v, "full_scale_v", positive=True, unit="V")
+            y = np.clip(y, -full, full)
+            if self.bits is not None:
+                if isinstance(self.bits, bool) or not isinstance(self.bits, int) or self.bits < 1:
+                    raise ValidationError(f"bits: expected a positive integer, got {self.bits!r}")
+                lsb = 2.0 * full / 2**self.bits
+                y = np.round(y / lsb) * lsb
+        elif self.bits is not None:
+            raise ValidationError("bits: quantisation needs full_scale_v (the ADC range)")
+        result: FloatArray = y
+        return result

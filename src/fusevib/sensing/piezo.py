@@ -1,0 +1,173 @@
+"""Uniform-electrode PVDF patches: the open-circuit voltage law.
+
+A patch from ``x_{i-1}`` to ``x_i`` (length ``l_i``), thickness ``h_s``, bonded on a substrate of
+thickness ``h_b``, sits ``r = (h_b + h_s) / 2`` from the neutral axis. Its surface strain is
+``-r w''(x)``; the electrode averages the charge over its area, so (Tzou's sensor equation,
+thesis Eqs. 4.1-4.3 integrated correctly):
+
+    Phi_i = -(h31 h_s r / l_i) [w'(x_i) - w'(x_{i-1})]
+
+A patch measures the *change of slope* over its length (the integral of curvature), not a
+slope: the thesis's Eq. 4.6 reads it as the slope of the patch, which is why its rebuilt
+deflection drifts away over the outer part of a cantilever and needed a "correction factor".
+
+Default properties are the thesis's (Table 9): ``h31 = 0.4e9`` V/m (piezoelectric strain
+constant, volts per metre per unit strain) and ``h_s = 2e-3`` m.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fusevib.core.exceptions import DimensionError, ValidationError
+from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+
+#: Thesis Table 9: PVDF piezoelectric constant (V/m) and sensor thickness (m).
+THESIS_H31_V_PER_M = 0.4e9
+THESIS_H_S_M = 2e-3
+#: Two patches closer than this (m) count as touching.
+CONTACT_TOLERANCE_M = 1e-9
+
+
+@dataclass(frozen=True)
+class PatchLayout:
+    """Patches along a span, in order.
+
+    Attributes
+    ----------
+    x_start, x_end : ndarray, shape (n,)
+        Ends of each patch (m along the span), ``x_end > x_start``, not overlapping.
+    h31 : ndarray, shape (n,)
+        Piezoelectric constant of each patch (V/m).
+    h_s, h_b : ndarray, shape (n,)
+        Patch and substrate thickness (m).
+    """
+
+    x_start: FloatArray
+    x_end: FloatArray
+    h31: FloatArray
+    h_s: FloatArray
+    h_b: FloatArray
+
+    def __post_init__(self) -> None:
+        start = np.array(as_vector(self.x_start, "x_start"), dtype=float)
+        end = np.array(as_vector(self.x_end, "x_end", length=start.size), dtype=float)
+        n = start.size
+        if n == 0:
+            raise ValidationError("patch: expected at least one patch")
+        values = {}
+        for name in ("h31", "h_s", "h_b"):
+            raw = np.broadcast_to(np.asarray(getattr(self, name), dtype=float), (n,)).copy()
+            if np.any(~np.isfinite(raw)) or np.any(raw <= 0.0):
+                raise ValidationError(f"{name}: expected positive values, got {raw.tolist()}")
+            values[name] = raw
+        bad = np.flatnonzero(end <= start)
+        if bad.size:
+            i = int(bad[0])
+            raise ValidationError(
+                f"patch {i + 1}: expected x_end > x_start, got x_start = {start[i]} m, x_end = {end[i]} m"
+            )
+        order = np.argsort(start)
+        if not np.array_equal(order, np.arange(n)):
+            raise ValidationError(
+                "patch: expected the patches in order along the span (increasing x_start)"
+            )
+        overlap = np.flatnonzero(start[1:] < end[:-1] - CONTACT_TOLERANCE_M)
+        if overlap.size:
+            i = int(overlap[0])
+            raise ValidationError(
+                f"patch {i + 2}: overlaps patch {i + 1} (starts at {start[i + 1]} m, "
+                f"patch {i + 1} ends at {end[i]} m)"
+            )
+        object.__setattr__(self, "x_start", start)
+        object.__setattr__(self, "x_end", end)
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    @property
+    def n_patches(self) -> int:
+        return int(self.x_start.size)
+
+    @property
+    def lengths(self) -> FloatArray:
+        """``l_i`` (m)."""
+        lengths: FloatArray = self.x_end - self.x_start
+        return lengths
+
+    @property
+    def lever_arms(self) -> FloatArray:
+        """``r_i = (h_b + h_s) / 2`` (m)."""
+        arms: FloatArray = 0.5 * (self.h_b + self.h_s)
+        return arms
+
+    @property
+    def gains(self) -> FloatArray:
+        """``h31 h_s r / l`` (V per rad of slope change)."""
+        gains: FloatArray = self.h31 * self.h_s * self.lever_arms / self.lengths
+        return gains
+
+    @property
+    def contiguous(self) -> bool:
+        """True when the patches tile the span without gaps."""
+        return bool(np.all(np.abs(self.x_start[1:] - self.x_end[:-1]) <= CONTACT_TOLERANCE_M))
+
+    @property
+    def boundaries(self) -> FloatArray:
+        """``x_0 .. x_n`` of contiguous patches (m)."""
+        if not self.contiguous:
+            gap = int(
+                np.flatnonzero(np.abs(self.x_start[1:] - self.x_end[:-1]) > CONTACT_TOLERANCE_M)[0]
+            )
+            raise ValidationError(
+                f"patch: patches {gap + 1} and {gap + 2} leave a gap ({self.x_end[gap]} m to "
+                f"{self.x_start[gap + 1]} m); rebuilding the deflection needs patches that tile the span"
+            )
+        edges: FloatArray = np.concatenate([self.x_start, self.x_end[-1:]])
+        return edges
+
+    @classmethod
+    def uniform(
+        cls,
+        x0: float,
+        x1: float,
+        n: int,
+        *,
+        h_b: float,
+        h31: float = THESIS_H31_V_PER_M,
+        h_s: float = THESIS_H_S_M,
+    ) -> PatchLayout:
+        """``n`` equal patches tiling ``[x0, x1]`` (m)."""
+        edges = np.linspace(x0, x1, n + 1)
+        return cls(edges[:-1], edges[1:], np.full(n, h31), np.full(n, h_s), np.full(n, h_b))
+
+
+def patch_voltages(boundary_slopes: ArrayInput, layout: PatchLayout) -> FloatArray:
+    """Open-circuit voltages from the slopes at the patch ends.
+
+    Parameters
+    ----------
+    boundary_slopes : array_like, shape (n_samples, n_patches, 2) or (n_samples, n_patches + 1)
+        ``w'`` (rad) at each patch's start and end; for contiguous patches, at ``x_0 .. x_n``.
+    layout : PatchLayout
+        The patches.
+
+    Returns
+    -------
+    ndarray, shape (n_samples, n_patches)
+        ``Phi_i`` (V).
+    """
+    slopes = np.asarray(boundary_slopes, dtype=float)
+    if slopes.ndim == 3:
+        if slopes.shape[1:] != (layout.n_patches, 2):
+            raise DimensionError(
+                f"boundary_slopes: expected shape (n_samples, {layout.n_patches}, 2), got {slopes.shape}"
+            )
+        change = slopes[:, :, 1] - slopes[:, :, 0]
+    else:
+        at_edges = as_signal_array(slopes, "boundary_slopes", n_channels=layout.n_patches + 1)
+        _ = layout.boundaries  # raises unless the patches are contiguous
+        change = np.diff(at_edges, axis=1)
+    voltages: FloatArray = -layout.gains[None, :] * change
+    return voltages
