@@ -26,6 +26,8 @@ from fusevib.identification.pem import Criterion
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.loads.gusts import GustDirection
 from fusevib.loads.turbulence import Severity, Specification, SpectrumModel
+from fusevib.sensing.reconstruction import Boundary
+from fusevib.sensing.reconstruction import Method as ReconstructionMethod
 
 if TYPE_CHECKING:
     from fusevib.core.signals import TimeSignals
@@ -732,6 +734,56 @@ def predictor_eval(
     for name, value in fits.items():
         table.add_row(name, f"{value:.2f}")
     _console().print(table)
+
+
+@app.command()
+def shape(
+    voltages: Annotated[
+        Path,
+        typer.Argument(
+            help="CSV: a header row, an optional 'time' column, one column per patch (V)."
+        ),
+    ],
+    layout: Annotated[Path, typer.Option("--layout", help="Patch layout (TOML).")],
+    boundary: Annotated[
+        Boundary, typer.Option("--boundary", help="Boundary conditions of the deflection.")
+    ],
+    method: Annotated[
+        ReconstructionMethod,
+        typer.Option("--method", help="curvature (right) or thesis (Eq. 4.6)."),
+    ] = ReconstructionMethod.CURVATURE,
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", help="CSV of the deflection (m) at the patch boundaries."),
+    ] = None,
+    json_output: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Rebuild the deflection at the patch boundaries from PVDF patch voltages.
+
+    Output rows are samples; columns are the boundaries x_0 .. x_n (named w@<x>).
+    With --json: {"x": [...], "deflection": [[...], ...]}.
+
+    Example: fusevib shape voltages.csv --layout layout.toml --boundary cantilever --json
+    """
+    from fusevib.io import check_writable, write_columns_csv
+    from fusevib.io.data import read_signals
+    from fusevib.sensing.layout_file import read_layout
+    from fusevib.sensing.reconstruction import reconstruct
+
+    target = None if out is None else check_writable(out, "--out")
+    patches = read_layout(layout)
+    record = read_signals(voltages, name="VOLTAGES", require_time=False, require_uniform=False)
+    if record.n_channels != patches.n_patches:
+        raise FusevibError(
+            f"VOLTAGES: expected {patches.n_patches} voltage columns (one per patch in "
+            f"{layout.name}), got {record.n_channels}"
+        )
+    result = reconstruct(record.values, patches, boundary=boundary, method=method)
+    if target is not None:
+        header = [f"w@{x:.6g}" for x in result.x]
+        write_columns_csv(target, header, result.deflection)
+    if json_output or target is None:
+        typer.echo(json.dumps({"x": result.x.tolist(), "deflection": result.deflection.tolist()}))
 
 
 @app.command()
