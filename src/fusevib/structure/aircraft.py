@@ -1,0 +1,473 @@
+"""The parametric aircraft: a short TOML description of wings, fuselage and supports.
+
+Defaults are the thesis's BTE Super Hauler-sized UAV (Table 5: span 3.65 m, chord 0.65 m,
+fuselage 3.048 m long and 0.323 m wide; Table 1: wings 2 kg each, fuselage 10 kg) and its
+elastic foundation (32506 N/m^3 on the fuselage top face, 29818 N/m^3 on one side face).
+The thesis's wing material (Table 6) is missing from its extracted text; the default wing is a
+solid 0.65 m x 20.6961 mm section (the thickness of its Appendix B script) of a light
+composite-like material (E = 2 GPa, nu = 0.3) whose density (90.05 kg/m^3) gives the 2 kg of
+Table 1 over the 1.651 m semi-span (the Chapter 4 wing). Its first bending mode as a cantilever
+is about 5.8 Hz. The fuselage height, not given either, defaults to its width.
+
+``fusevib init aircraft --out FILE.toml`` writes :data:`DEFAULT_TOML`, with every key, its unit
+and its meaning. Errors name the file, the line and the key.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import os
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from fusevib.core.exceptions import ValidationError
+
+
+class SupportKind(enum.Enum):
+    """How the fuselage is held."""
+
+    FIXED = "fixed"  # clamped: the wings are cantilevers
+    ELASTIC = "elastic"  # on the elastic foundation: the fuselage moves in 6 DOF
+    FREE = "free"  # free-free: six rigid-body modes
+
+
+@dataclass(frozen=True)
+class SectionProperties:
+    """Beam section of the wing (per unit length), flapwise = out of the wing plane.
+
+    Attributes
+    ----------
+    EI_flap, EI_chord : float
+        Bending stiffness (N m^2) about the chord line and about the normal to it.
+    GJ : float
+        Torsional stiffness (N m^2).
+    EA : float
+        Axial stiffness (N).
+    mass_per_length : float
+        kg/m.
+    polar_inertia_per_length : float
+        Mass polar moment of inertia per length about the elastic axis (kg m).
+    """
+
+    EI_flap: float
+    EI_chord: float
+    GJ: float
+    EA: float
+    mass_per_length: float
+    polar_inertia_per_length: float
+
+    @classmethod
+    def solid(
+        cls, chord: float, thickness: float, E: float, nu: float, rho: float
+    ) -> SectionProperties:
+        """A solid rectangle ``chord x thickness`` of an isotropic material.
+
+        ``J = c t^3 / 3 (1 - 0.63 t / c)`` (thin-rectangle torsion constant, Roark), ``G = E / (2 (1 + nu))``.
+        """
+        c, t = chord, thickness
+        G = E / (2.0 * (1.0 + nu))
+        J = c * t**3 / 3.0 * (1.0 - 0.63 * t / c)
+        return cls(
+            EI_flap=E * c * t**3 / 12.0,
+            EI_chord=E * t * c**3 / 12.0,
+            GJ=G * J,
+            EA=E * c * t,
+            mass_per_length=rho * c * t,
+            polar_inertia_per_length=rho * (c * t**3 + t * c**3) / 12.0,
+        )
+
+
+@dataclass(frozen=True)
+class WingConfig:
+    """One wing (the other is its mirror image).
+
+    Attributes
+    ----------
+    semi_span : float
+        Elastic length of one wing from its root at the fuselage side to its tip (m).
+    chord : float
+        m.
+    n_elements : int
+        Beam elements per wing (nodes at every sensor-patch boundary when equal to the patches).
+    section : SectionProperties
+    """
+
+    semi_span: float
+    chord: float
+    n_elements: int
+    section: SectionProperties
+
+
+@dataclass(frozen=True)
+class FuselageConfig:
+    """The (stiff) fuselage, a box ``length x width x height`` of uniform density.
+
+    Attributes
+    ----------
+    length, width, height : float
+        m.
+    mass : float
+        kg.
+    """
+
+    length: float
+    width: float
+    height: float
+    mass: float
+
+    @property
+    def inertia(self) -> tuple[float, float, float]:
+        """Principal moments of inertia (kg m^2) about x (roll, along the length), y, z."""
+        L, w, h, m = self.length, self.width, self.height, self.mass
+        return (m * (w**2 + h**2) / 12.0, m * (L**2 + h**2) / 12.0, m * (L**2 + w**2) / 12.0)
+
+
+@dataclass(frozen=True)
+class SupportsConfig:
+    """Supports of the fuselage.
+
+    Attributes
+    ----------
+    kind : SupportKind
+    top_face_stiffness : float
+        Elastic-foundation stiffness on the top face (N/m^3: pressure per displacement).
+    side_face_stiffness : float
+        On one side face (N/m^3).
+    """
+
+    kind: SupportKind
+    top_face_stiffness: float
+    side_face_stiffness: float
+
+    def face_springs(self, fuselage: FuselageConfig) -> dict[str, float]:
+        """Equivalent springs of the foundation (a uniform k_f over each rectangular face).
+
+        Top face (``length x width``, acting in z): ``k_z = k_f L w`` (N/m), and about the face's
+        axes ``k_rx = k_f L w^3 / 12``, ``k_ry = k_f w L^3 / 12`` (N m/rad). Side face
+        (``length x height``, acting in y): ``k_y = k_f L h``, ``k_rx = k_f L h^3 / 12``,
+        ``k_rz = k_f h L^3 / 12``.
+        """
+        L, w, h = fuselage.length, fuselage.width, fuselage.height
+        kt, ks = self.top_face_stiffness, self.side_face_stiffness
+        return {
+            "z": kt * L * w,
+            "rx_top": kt * L * w**3 / 12.0,
+            "ry": kt * w * L**3 / 12.0,
+            "y": ks * L * h,
+            "rx_side": ks * L * h**3 / 12.0,
+            "rz": ks * h * L**3 / 12.0,
+        }
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A payload or avionics mass (kg) at ``position`` (m, aircraft axes from the fuselage centre)."""
+
+    name: str
+    mass: float
+    position: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class AircraftConfig:
+    """The whole aircraft description."""
+
+    wing: WingConfig
+    fuselage: FuselageConfig
+    supports: SupportsConfig
+    damping_ratio: float = 0.05
+    point_masses: tuple[PointMass, ...] = field(default_factory=tuple)
+
+
+DEFAULT_TOML = """\
+# fusevib aircraft model. SI units throughout. Defaults: the thesis's BTE Super Hauler-sized UAV.
+
+[wing]
+semi_span = 1.651          # m: elastic length of one wing, from its root at the fuselage side to its tip
+chord = 0.65               # m: wing chord (thesis Table 5)
+n_elements = 30            # beam elements per wing (one per sensor patch: 30 in thesis Ch. 5)
+
+[wing.section]
+# Either a solid section (thickness and material) or explicit properties
+# (EI_flap, EI_chord in N m^2, GJ in N m^2, EA in N, mass_per_length in kg/m,
+# polar_inertia_per_length in kg m); not both.
+thickness = 0.0206961      # m: section thickness (thesis Appendix B script)
+
+[wing.section.material]
+E = 2.0e9                  # Pa: Young's modulus (light composite; thesis Table 6 is not in its text)
+nu = 0.3                   # Poisson's ratio (-)
+rho = 90.05                # kg/m^3: density, gives 2 kg per wing (thesis Table 1)
+
+[fuselage]
+length = 3.048             # m: fuselage length (thesis Table 5)
+width = 0.323              # m: maximum fuselage width (thesis Table 5)
+height = 0.323             # m: fuselage height (not in the thesis; taken equal to the width)
+mass = 10.0                # kg: fuselage mass (thesis Table 1)
+
+[supports]
+kind = "elastic"           # "fixed" (clamped fuselage), "elastic" (foundation) or "free" (free-free)
+top_face_stiffness = 32506.0   # N/m^3: elastic foundation on the top face (thesis Ch. 3)
+side_face_stiffness = 29818.0  # N/m^3: elastic foundation on one side face (thesis Ch. 3)
+
+[damping]
+modal_ratio = 0.05         # -: modal damping ratio of every mode (thesis: 5 %)
+
+# Point masses (payload, avionics), as many as needed:
+# [[point_mass]]
+# name = "battery"         # label
+# mass = 1.5               # kg
+# position = [0.3, 0.0, -0.05]   # m: x forward, y right, z down, from the fuselage centre
+"""
+
+_SCHEMA: dict[str, tuple[str, ...]] = {
+    "": ("wing", "fuselage", "supports", "damping", "point_mass"),
+    "wing": ("semi_span", "chord", "n_elements", "section"),
+    "wing.section": (
+        "thickness",
+        "material",
+        "EI_flap",
+        "EI_chord",
+        "GJ",
+        "EA",
+        "mass_per_length",
+        "polar_inertia_per_length",
+    ),
+    "wing.section.material": ("E", "nu", "rho"),
+    "fuselage": ("length", "width", "height", "mass"),
+    "supports": ("kind", "top_face_stiffness", "side_face_stiffness"),
+    "damping": ("modal_ratio",),
+    "point_mass": ("name", "mass", "position"),
+}
+_EXPLICIT = ("EI_flap", "EI_chord", "GJ", "EA", "mass_per_length", "polar_inertia_per_length")
+
+
+class _Locator:
+    """Line numbers of ``table.key`` in a TOML text (tomllib gives values, not positions)."""
+
+    def __init__(self, text: str, source: str) -> None:
+        self.source = source
+        self.lines: dict[str, int] = {}
+        table = ""
+        counts: dict[str, int] = {}
+        for number, raw in enumerate(text.splitlines(), start=1):
+            line = raw.split("#", 1)[0].strip()
+            header = re.fullmatch(r"\[\[?\s*([A-Za-z0-9_.\s]+?)\s*\]?\]", line)
+            if header:
+                table = header.group(1).replace(" ", "")
+                if line.startswith("[["):
+                    counts[table] = counts.get(table, 0) + 1
+                    table = f"{table}[{counts[table] - 1}]"
+                self.lines.setdefault(table, number)
+                continue
+            assignment = re.match(r"([A-Za-z0-9_]+)\s*=", line)
+            if assignment:
+                key = f"{table}.{assignment.group(1)}" if table else assignment.group(1)
+                self.lines.setdefault(key, number)
+
+    def where(self, path: str) -> str:
+        line = self.lines.get(path)
+        if line is None:
+            parent = path.rsplit(".", 1)[0] if "." in path else ""
+            line = self.lines.get(parent)
+        at = f", line {line}" if line is not None else ""
+        return f"{self.source}{at}: {path}"
+
+
+def _number(value: Any, where: str, unit: str, *, positive: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValidationError(f"{where}: expected a number ({unit}), got {value!r}")
+    number = float(value)
+    if not math.isfinite(number) or (positive and number <= 0.0):
+        raise ValidationError(f"{where}: expected a positive number ({unit}), got {value!r}")
+    return number
+
+
+def _check_keys(
+    table: dict[str, Any], name: str, locate: _Locator, schema_name: str | None = None
+) -> None:
+    allowed = _SCHEMA[schema_name if schema_name is not None else name]
+    for key in table:
+        if key not in allowed:
+            path = f"{name}.{key}" if name else key
+            raise ValidationError(
+                f"{locate.where(path)}: unknown key; expected one of {', '.join(allowed)}"
+            )
+
+
+def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfig:
+    """Build an :class:`AircraftConfig` from TOML text; keys left out take the defaults."""
+    try:
+        content = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValidationError(f"{source}: {exc}") from None
+    defaults = tomllib.loads(DEFAULT_TOML)
+    locate = _Locator(text, source)
+    _check_keys(content, "", locate)
+
+    def table(name: str) -> dict[str, Any]:
+        value = content.get(name, {})
+        if not isinstance(value, dict):
+            raise ValidationError(f"{locate.where(name)}: expected a table [{name}]")
+        return value
+
+    wing = table("wing")
+    _check_keys(wing, "wing", locate)
+    section_raw = wing.get("section", None)
+    if section_raw is not None and not isinstance(section_raw, dict):
+        raise ValidationError(f"{locate.where('wing.section')}: expected a table [wing.section]")
+    section_given = section_raw if section_raw is not None else defaults["wing"]["section"]
+    _check_keys(section_given, "wing.section", locate)
+
+    def value(
+        tbl: dict[str, Any], default_tbl: dict[str, Any], key: str, path: str, unit: str
+    ) -> float:
+        return _number(tbl.get(key, default_tbl[key]), locate.where(path), unit)
+
+    d_wing = defaults["wing"]
+    semi_span = value(wing, d_wing, "semi_span", "wing.semi_span", "m")
+    chord = value(wing, d_wing, "chord", "wing.chord", "m")
+    n_raw = wing.get("n_elements", d_wing["n_elements"])
+    if isinstance(n_raw, bool) or not isinstance(n_raw, int) or n_raw < 1:
+        raise ValidationError(
+            f"{locate.where('wing.n_elements')}: expected a positive integer, got {n_raw!r}"
+        )
+    explicit = [k for k in _EXPLICIT if k in section_given]
+    solid = [k for k in ("thickness", "material") if k in section_given]
+    if explicit and solid:
+        raise ValidationError(
+            f"{locate.where('wing.section.' + solid[0])}: give either a solid section (thickness, "
+            f"material) or explicit properties ({', '.join(_EXPLICIT)}), not both"
+        )
+    if explicit:
+        missing = [k for k in _EXPLICIT if k not in section_given]
+        if missing:
+            raise ValidationError(f"{locate.where('wing.section')}: missing key {missing[0]!r}")
+        units = {
+            "EI_flap": "N m^2",
+            "EI_chord": "N m^2",
+            "GJ": "N m^2",
+            "EA": "N",
+            "mass_per_length": "kg/m",
+            "polar_inertia_per_length": "kg m",
+        }
+        section = SectionProperties(
+            **{
+                k: _number(section_given[k], locate.where(f"wing.section.{k}"), units[k])
+                for k in _EXPLICIT
+            }
+        )
+    else:
+        if "thickness" not in section_given or "material" not in section_given:
+            absent = "thickness" if "thickness" not in section_given else "material"
+            raise ValidationError(f"{locate.where('wing.section')}: missing key {absent!r}")
+        material = section_given["material"]
+        if not isinstance(material, dict):
+            raise ValidationError(f"{locate.where('wing.section.material')}: expected a table")
+        _check_keys(material, "wing.section.material", locate)
+        for key in ("E", "nu", "rho"):
+            if key not in material:
+                raise ValidationError(
+                    f"{locate.where('wing.section.material')}: missing key {key!r}"
+                )
+        thickness = _number(section_given["thickness"], locate.where("wing.section.thickness"), "m")
+        nu = _number(material["nu"], locate.where("wing.section.material.nu"), "-", positive=False)
+        if not 0.0 <= nu < 0.5:
+            raise ValidationError(
+                f"{locate.where('wing.section.material.nu')}: expected 0 <= nu < 0.5, got {nu}"
+            )
+        section = SectionProperties.solid(
+            chord,
+            thickness,
+            _number(material["E"], locate.where("wing.section.material.E"), "Pa"),
+            nu,
+            _number(material["rho"], locate.where("wing.section.material.rho"), "kg/m^3"),
+        )
+    fus = table("fuselage")
+    _check_keys(fus, "fuselage", locate)
+    d_fus = defaults["fuselage"]
+    fuselage = FuselageConfig(
+        **{
+            k: value(fus, d_fus, k, f"fuselage.{k}", "kg" if k == "mass" else "m")
+            for k in ("length", "width", "height", "mass")
+        }
+    )
+    sup = table("supports")
+    _check_keys(sup, "supports", locate)
+    d_sup = defaults["supports"]
+    kind_raw = sup.get("kind", d_sup["kind"])
+    try:
+        kind = SupportKind(kind_raw)
+    except ValueError:
+        raise ValidationError(
+            f'{locate.where("supports.kind")}: expected "fixed", "elastic" or "free", got {kind_raw!r}'
+        ) from None
+    supports = SupportsConfig(
+        kind=kind,
+        top_face_stiffness=value(
+            sup, d_sup, "top_face_stiffness", "supports.top_face_stiffness", "N/m^3"
+        ),
+        side_face_stiffness=value(
+            sup, d_sup, "side_face_stiffness", "supports.side_face_stiffness", "N/m^3"
+        ),
+    )
+    damp = table("damping")
+    _check_keys(damp, "damping", locate)
+    ratio = _number(
+        damp.get("modal_ratio", defaults["damping"]["modal_ratio"]),
+        locate.where("damping.modal_ratio"),
+        "-",
+        positive=False,
+    )
+    if not 0.0 <= ratio < 1.0:
+        raise ValidationError(
+            f"{locate.where('damping.modal_ratio')}: expected 0 <= ratio < 1, got {ratio}"
+        )
+    masses = []
+    raw_masses = content.get("point_mass", [])
+    if not isinstance(raw_masses, list):
+        raise ValidationError(f"{locate.where('point_mass')}: expected [[point_mass]] tables")
+    for index, entry in enumerate(raw_masses):
+        name = f"point_mass[{index}]"
+        _check_keys(entry, name, locate, "point_mass")
+        for key in ("name", "mass", "position"):
+            if key not in entry:
+                raise ValidationError(f"{locate.where(name)}: missing key {key!r}")
+        position = entry["position"]
+        if not isinstance(position, list) or len(position) != 3:
+            raise ValidationError(
+                f"{locate.where(name + '.position')}: expected [x, y, z] in m, got {position!r}"
+            )
+        x, y, z = (
+            _number(v, locate.where(name + ".position"), "m", positive=False) for v in position
+        )
+        masses.append(
+            PointMass(
+                str(entry["name"]),
+                _number(entry["mass"], locate.where(name + ".mass"), "kg"),
+                (x, y, z),
+            )
+        )
+    return AircraftConfig(
+        wing=WingConfig(semi_span=semi_span, chord=chord, n_elements=n_raw, section=section),
+        fuselage=fuselage,
+        supports=supports,
+        damping_ratio=ratio,
+        point_masses=tuple(masses),
+    )
+
+
+def read_aircraft(path: str | os.PathLike[str]) -> AircraftConfig:
+    """Read an aircraft TOML file (see :data:`DEFAULT_TOML`)."""
+    source = Path(path)
+    if not source.is_file():
+        raise ValidationError(f"AIRCRAFT: file {str(source)!r} does not exist")
+    return parse_aircraft(source.read_text(encoding="utf-8"), source=source.name)
+
+
+def default_aircraft() -> AircraftConfig:
+    """The thesis UAV (the defaults)."""
+    return parse_aircraft(DEFAULT_TOML, source="default")
