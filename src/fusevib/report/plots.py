@@ -35,8 +35,9 @@ def time_comparison(
     title: str,
     ylabel: str,
     scale: float = 1.0,
+    xlabel: str = "time (s)",
 ) -> Figure:
-    """Overlay time histories; ``curves`` are ``(label, values, linestyle)``."""
+    """Overlay curves over time (or any abscissa); ``curves`` are ``(label, values, linestyle)``."""
     fig = Figure(figsize=(8.0, 3.6), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, values, style) in enumerate(curves):
@@ -48,10 +49,30 @@ def time_comparison(
             label=label,
             linewidth=1.4 if style == "-" else 1.1,
         )
-    ax.set_xlabel("time (s)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def spectra(
+    frequencies_hz: np.ndarray,
+    curves: Sequence[tuple[str, np.ndarray, str]],
+    *,
+    title: str,
+    ylabel: str,
+) -> Figure:
+    """Log-log power spectral densities; ``curves`` are ``(label, psd, linestyle)``."""
+    fig = Figure(figsize=(8.0, 3.8), layout="constrained")
+    ax = fig.add_subplot()
+    for i, (label, values, style) in enumerate(curves):
+        ax.loglog(frequencies_hz, values, style, color=PALETTE[i % len(PALETTE)], label=label)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.25)
     ax.legend(loc="best", fontsize="small")
     return fig
 

@@ -21,6 +21,8 @@ from fusevib.core.exceptions import StageError, ValidationError
 from fusevib.io.atomic import atomic_write_text
 from fusevib.report import html
 from fusevib.report.chapter2 import ChapterResult, run_chapter2
+from fusevib.report.chapter4 import run_chapter4
+from fusevib.report.disturbances import run_disturbances
 
 METRICS_SCHEMA = "fusevib.metrics/1"
 
@@ -30,6 +32,19 @@ def _stage(name: str, run: Callable[[], ChapterResult]) -> ChapterResult:
         return run()
     except Exception as exc:
         raise StageError(f"stage {name!r} failed: {type(exc).__name__}: {exc}") from exc
+
+
+def _section(title: str, intro: str, chapter: ChapterResult) -> tuple[str, str]:
+    """One report section: introduction, figures, notes, comparison table."""
+    body = f"<p>{html.escape(intro)}</p>" + "".join(
+        html.figure_block(png, caption, name) for name, caption, png in chapter.figures
+    )
+    if chapter.notes:
+        body += '<h3>Where the thesis is wrong, and what fusevib does</h3><ul class="notes">'
+        body += "".join(f"<li>{html.escape(note)}</li>" for note in chapter.notes) + "</ul>"
+    if chapter.comparison:
+        body += "<h3>Thesis numbers reproduced</h3>" + html.comparison_table(chapter.comparison)
+    return title, body
 
 
 def _replace_directory(staging: Path, target: Path) -> None:
@@ -84,29 +99,43 @@ def run_reproduce(
             "chapter 2 (lumped model)",
             lambda: run_chapter2(figures, quick=quick, progress=progress),
         )
+        ch4 = _stage("chapter 4 (PVDF sensing)", lambda: run_chapter4(figures, progress=progress))
+        disturbances = _stage(
+            "disturbances (turbulence)",
+            lambda: run_disturbances(figures, quick=quick, progress=progress),
+        )
         progress("report: metrics.json and report.html")
         metrics: dict[str, Any] = {
             "schema": METRICS_SCHEMA,
             "fusevib_version": __version__,
             "quick": quick,
-            "chapters": {"ch2_lumped": ch2.metrics},
-            "thesis_comparison": ch2.comparison,
-            "thesis_errata": {"ch2_lumped": ch2.notes},
+            "chapters": {
+                "ch2_lumped": ch2.metrics,
+                "ch4_sensing": ch4.metrics,
+                "disturbances": disturbances.metrics,
+            },
+            "thesis_comparison": ch2.comparison + ch4.comparison,
+            "thesis_errata": {"ch2_lumped": ch2.notes, "ch4_sensing": ch4.notes},
         }
         atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
         sections = [
-            (
+            _section(
                 "Chapter 2: the 3-DOF lumped model",
-                "<p>Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
-                "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.</p>"
-                + "".join(
-                    html.figure_block(png, caption, name) for name, caption, png in ch2.figures
-                )
-                + '<h3>Where the thesis is wrong, and what fusevib does</h3><ul class="notes">'
-                + "".join(f"<li>{html.escape(note)}</li>" for note in ch2.notes)
-                + "</ul>"
-                + "<h3>Thesis numbers reproduced</h3>"
-                + html.comparison_table(ch2.comparison),
+                "Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
+                "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.",
+                ch2,
+            ),
+            _section(
+                "Chapter 4: PVDF patches and the rebuilt deflection",
+                "Patch voltages from the exact slopes of closed-form beams; the deflection rebuilt "
+                "from them by fusevib (slope changes) and by the thesis's Eqs. 4.6-4.7.",
+                ch4,
+            ),
+            _section(
+                "Beyond the thesis: atmospheric turbulence",
+                "Seeded Dryden and von Karman realisations (MIL-F-8785C, low altitude) against the "
+                "analytic spectra; the inputs of the turbulence validation of the predictor.",
+                disturbances,
             ),
         ]
         document = html.page(

@@ -1,0 +1,153 @@
+"""Thesis Chapter 4: deflection rebuilt from PVDF patches, the right way and the thesis's way.
+
+Two of the thesis's cases against their closed forms (Euler-Bernoulli):
+
+- the 1.651 m wing as a cantilever with 30 patches and a tip load (its Ch. 4 wing case; the
+  wing's stiffness is fusevib's default section, since the thesis's Table 6 is not in its text);
+- the clamped-clamped steel beam of Table 9 (2.5 m, 0.115 m square, 200 GPa) with 25 patches and
+  5000 N at mid-span, ``w_max = P L^3 / (192 E I)``.
+
+The patch voltages come from the exact slopes (the patch law); the deflection is rebuilt by
+``curvature`` (fusevib) and by the thesis's Eqs. 4.6-4.7.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from fusevib.io.tables import write_columns_csv
+from fusevib.report import plots
+from fusevib.report.chapter2 import ChapterResult
+from fusevib.sensing.piezo import PatchLayout, patch_voltages
+from fusevib.sensing.reconstruction import Boundary, Method, reconstruct
+from fusevib.structure.aircraft import default_aircraft
+
+WING_LOAD_N = 750.0  # thesis Ch. 4 wing case
+BEAM_LOAD_N = 5000.0  # thesis Table 9 case
+WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
+
+
+def _case(
+    result: ChapterResult,
+    figures_dir: Path,
+    stem: str,
+    layout: PatchLayout,
+    exact: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    boundary: Boundary,
+    title: str,
+    caption: str,
+) -> dict[str, float]:
+    x = layout.boundaries
+    fine = np.linspace(x[0], x[-1], 400)
+    w, slope = exact(x)
+    voltages = patch_voltages(slope[None, :], layout)
+    ours = reconstruct(voltages, layout, boundary=boundary).deflection[0]
+    thesis = reconstruct(voltages, layout, boundary=boundary, method=Method.THESIS).deflection[0]
+    scale = float(np.max(np.abs(w)))
+    # Linear theory: every curve scales with the load, so they are drawn relative to w_max.
+    fig = plots.time_comparison(
+        fine,
+        [("closed form", exact(fine)[0], "-")],
+        title=title,
+        ylabel="w / max(w) of the closed form",
+        scale=1.0 / scale,
+        xlabel="x along the span (m)",
+    )
+    ax = fig.axes[0]
+    ax.plot(
+        x,
+        ours / scale,
+        "o",
+        color=plots.PALETTE[1],
+        markersize=4,
+        label="fusevib: slope changes (curvature)",
+    )
+    ax.plot(
+        x,
+        thesis / scale,
+        "x",
+        color=plots.PALETTE[2],
+        markersize=5,
+        label="thesis Eqs. 4.6-4.7 as printed",
+    )
+    ax.legend(loc="best", fontsize="small")
+    result.figures.append(
+        (f"{stem}.png", caption, plots.save_png(fig, figures_dir / f"{stem}.png"))
+    )
+    write_columns_csv(
+        figures_dir / f"{stem}.csv",
+        [
+            "x_m",
+            "w_closed_form_m",
+            "w_fusevib_m",
+            "w_thesis_method_m",
+            "voltage_of_patch_ending_here_V",
+        ],
+        np.column_stack([x, w, ours, thesis, np.concatenate([[np.nan], voltages[0]])]),
+    )
+    return {
+        "closed_form_max_deflection_m": scale,
+        "fusevib_max_error_relative": float(np.max(np.abs(ours - w)) / scale),
+        "thesis_method_max_error_relative": float(np.max(np.abs(thesis - w)) / scale),
+    }
+
+
+def run_chapter4(
+    figures_dir: Path, *, progress: Callable[[str], None] = lambda _: None
+) -> ChapterResult:
+    """Run the Chapter 4 cases and write their figures and data into ``figures_dir``."""
+    progress("chapter 4: PVDF patches and the rebuilt deflection")
+    result = ChapterResult(metrics={}, comparison=[])
+    wing = default_aircraft().wing
+    L, EI = wing.semi_span, wing.section.EI_flap
+
+    def cantilever(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        P = WING_LOAD_N
+        return P * x**2 * (3 * L - x) / (6 * EI), P * x * (2 * L - x) / (2 * EI)
+
+    result.metrics["wing_cantilever"] = _case(
+        result,
+        figures_dir,
+        "ch4_wing_cantilever",
+        PatchLayout.uniform(0.0, L, 30, h_b=WING_SKIN_M),
+        cantilever,
+        Boundary.CANTILEVER,
+        f"Wing, {L} m, 30 patches, {WING_LOAD_N:.0f} N at the tip",
+        "Deflection of the cantilever wing rebuilt from 30 patches (thesis Figs. 45-47).",
+    )
+    Lb, b, h, E = 2.5, 0.115, 0.115, 2e11  # thesis Table 9
+    EIb = E * b * h**3 / 12
+
+    def clamped(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        P = BEAM_LOAD_N
+        left = np.minimum(x, Lb - x)
+        w = P * left**2 * (3 * Lb - 4 * left) / (48 * EIb)
+        slope = P * (6 * Lb * left - 12 * left**2) / (48 * EIb) * np.where(x <= Lb / 2, 1.0, -1.0)
+        return w, slope
+
+    result.metrics["clamped_clamped_beam"] = _case(
+        result,
+        figures_dir,
+        "ch4_clamped_clamped_beam",
+        PatchLayout.uniform(0.0, Lb, 25, h_b=h),
+        clamped,
+        Boundary.CLAMPED_CLAMPED,
+        "Steel beam (Table 9), clamped-clamped, 25 patches, 5000 N at mid-span",
+        "Deflection of the clamped-clamped steel beam rebuilt from 25 patches (thesis Fig. 42). "
+        "The thesis method cannot satisfy the far clamp.",
+    )
+    wc, cc = result.metrics["wing_cantilever"], result.metrics["clamped_clamped_beam"]
+    result.notes = [
+        "A uniform-electrode patch measures the change of slope over its length (thesis Eq. 4.3), "
+        "not a slope: Eq. 4.6 reads it as a slope, and Eq. 4.7 then sums slope changes into the "
+        "slope curve, not the deflection. On the cantilever wing its largest error is "
+        f"{wc['thesis_method_max_error_relative'] * 100:.1f} % of the tip deflection against "
+        f"{wc['fusevib_max_error_relative'] * 100:.3f} % for fusevib's reconstruction; on the "
+        f"clamped-clamped beam {cc['thesis_method_max_error_relative'] * 100:.0f} % against "
+        f"{cc['fusevib_max_error_relative'] * 100:.2f} %.",
+        "Eq. 4.6 is not dimensionally consistent: h_s^2 (m^2) is added to h_s h_b h31 (V).",
+    ]
+    return result
