@@ -130,13 +130,25 @@ def modal(
     preset: PresetOption = "thesis-3dof",
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     damping_ratio: DampingOption = 0.05,
+    aircraft: Annotated[
+        Path | None,
+        typer.Option("--aircraft", help="Aircraft TOML (fusevib init aircraft): FE model modes."),
+    ] = None,
+    n_modes: Annotated[
+        int, typer.Option("--n-modes", help="Modes of the FE aircraft to compute.")
+    ] = 12,
 ) -> None:
     """Natural frequencies, damping ratios and mass-normalised mode shapes.
+
+    With --aircraft: the lowest modes of the finite-element aircraft, each described.
 
     Example: fusevib modal --preset thesis-3dof --json
     """
     from fusevib.analysis.modal import characteristic_polynomial, modal_analysis
 
+    if aircraft is not None:
+        _aircraft_modes(aircraft, n_modes, as_json)
+        return
     chosen = _preset(preset, damping_ratio, SineReadingOption.equations)
     result = modal_analysis(chosen.model)
     payload = {
@@ -173,6 +185,36 @@ def modal(
             f"{result.damping_ratios[r]:.4f}",
             *(f"{v:+.4f}" for v in result.mode_shapes[:, r]),
         )
+    _console().print(table)
+
+
+def _aircraft_modes(path: Path, n_modes: int, as_json: bool) -> None:
+    from fusevib.analysis.modal import modal_analysis
+    from fusevib.structure.aircraft import read_aircraft
+    from fusevib.structure.fe.aircraft_model import build_aircraft, describe_modes
+
+    config = read_aircraft(path)
+    model = build_aircraft(config)
+    if not 1 <= n_modes < model.structural.n_dof:
+        raise FusevibError(f"--n-modes: expected 1 to {model.structural.n_dof - 1}, got {n_modes}")
+    result = modal_analysis(model.structural, n_modes=n_modes)
+    names = describe_modes(model, result.mode_shapes, result.natural_frequencies_hz)
+    payload = {
+        "aircraft": path.name,
+        "supports": config.supports.kind.value,
+        "n_dof": model.structural.n_dof,
+        "natural_frequencies_hz": result.natural_frequencies_hz.tolist(),
+        "descriptions": list(names),
+    }
+    if as_json:
+        typer.echo(json.dumps(payload, indent=2))
+        return
+    table = Table(title=f"Modes of {path.name} ({config.supports.kind.value} supports)")
+    table.add_column("mode", justify="right")
+    table.add_column("f (Hz)", justify="right")
+    table.add_column("description")
+    for r, name in enumerate(names):
+        table.add_row(str(r + 1), f"{result.natural_frequencies_hz[r]:.3f}", name)
     _console().print(table)
 
 

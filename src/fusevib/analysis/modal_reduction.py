@@ -1,0 +1,87 @@
+"""Modal reduction of a large structural model to a small state space, with modal damping.
+
+With ``n`` mass-normalised modes ``X`` (``X^T M X = I``, ``X^T K X = diag(omega^2)``) and modal
+damping ratios ``zeta`` (the damping the thesis assumes: 5 % on every mode), the modal
+coordinates ``q`` obey ``q'' + 2 zeta omega q' + omega^2 q = X^T F``. States ``[q, q']``:
+
+    A = [[0, I], [-diag(omega^2), -diag(2 zeta omega)]],  B = [[0], [X_in^T]],
+    C = [X_out, 0]  (displacements)  or  [0, X_out]  (velocities).
+
+Truncation leaves out the static contribution of the higher modes; keep enough modes for the
+frequency band of interest (the response to forces well below the highest kept mode is
+accurate).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from fusevib.analysis.modal import ModalResult
+from fusevib.analysis.state_space import ResponseQuantity
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.statespace import StateSpaceModel
+from fusevib.core.structural import StructuralModel
+from fusevib.core.validation import index_of
+
+
+def modal_state_space(
+    model: StructuralModel,
+    modal: ModalResult,
+    input_dofs: Sequence[str],
+    output_dofs: Sequence[str],
+    *,
+    damping_ratio: float | Sequence[float] = 0.05,
+    quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
+) -> StateSpaceModel:
+    """Continuous state space of the modal model (see the module docstring).
+
+    Parameters
+    ----------
+    model : StructuralModel
+        The structure the modes belong to (for DOF labels and units).
+    modal : ModalResult
+        Its modes (``modal_analysis(model, n_modes=...)``).
+    input_dofs : sequence of str
+        DOFs where a force (N) or moment (N m) acts; inputs ``F_<dof>``.
+    output_dofs : sequence of str
+        DOFs whose displacement (m, rad) or velocity is output.
+    damping_ratio : float or sequence of float, default 0.05
+        Modal damping ratio, one for all modes or one per mode.
+    quantity : ResponseQuantity
+        ``DISPLACEMENT`` or ``VELOCITY``.
+    """
+    X = modal.mode_shapes
+    n = X.shape[1]
+    omega = modal.natural_frequencies_rad_s
+    zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n,))
+    if np.any(zeta < 0.0) or np.any(zeta >= 1.0):
+        raise ValidationError(f"damping_ratio: expected ratios in [0, 1), got {zeta.tolist()}")
+    rows_in = [index_of(model.dof_labels, dof, "input_dofs") for dof in input_dofs]
+    rows_out = [index_of(model.dof_labels, dof, "output_dofs") for dof in output_dofs]
+    A = np.block(
+        [[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2.0 * zeta * omega)]]
+    )
+    B = np.vstack([np.zeros((n, len(rows_in))), X[rows_in].T])
+    if quantity is ResponseQuantity.DISPLACEMENT:
+        C = np.hstack([X[rows_out], np.zeros((len(rows_out), n))])
+    elif quantity is ResponseQuantity.VELOCITY:
+        C = np.hstack([np.zeros((len(rows_out), n)), X[rows_out]])
+    else:
+        raise ValidationError("quantity: modal_state_space outputs displacements or velocities")
+    units_in = tuple("N" if model.dof_units[i] == "m" else "N m" for i in rows_in)
+    units_out = tuple(model.dof_units[i] for i in rows_out)
+    if quantity is ResponseQuantity.VELOCITY:
+        units_out = tuple(f"{u}/s" for u in units_out)
+    return StateSpaceModel(
+        A=A,
+        B=B,
+        C=C,
+        D=np.zeros((len(rows_out), len(rows_in))),
+        input_names=tuple(f"F_{dof}" for dof in input_dofs),
+        output_names=tuple(output_dofs),
+        state_names=tuple(f"q{r + 1}" for r in range(n)) + tuple(f"dq{r + 1}" for r in range(n)),
+        input_units=units_in,
+        output_units=units_out,
+    )
