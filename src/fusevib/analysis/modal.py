@@ -97,8 +97,16 @@ def _undamped_modes(model: StructuralModel, n_modes: int | None) -> tuple[FloatA
         # Shift-invert about a small negative shift: finds the lowest modes, rigid-body ones included.
         scale = float(model.K.diagonal().mean() / model.M.diagonal().mean())
         sigma = -1e-6 * max(scale, 1.0)
+        # A fixed starting vector: ARPACK's default is random, and results must not change
+        # from run to run (reports are byte-identical).
+        start = np.random.default_rng(0).standard_normal(n)
         eigvals, modes = scipy.sparse.linalg.eigsh(
-            sp.csc_array(model.K), k=n_modes, M=sp.csc_array(model.M), sigma=sigma, which="LM"
+            sp.csc_array(model.K),
+            k=n_modes,
+            M=sp.csc_array(model.M),
+            sigma=sigma,
+            which="LM",
+            v0=start,
         )
         order = np.argsort(eigvals)
         eigvals, modes = eigvals[order], modes[:, order]

@@ -34,6 +34,8 @@ def modal_state_space(
     *,
     damping_ratio: float | Sequence[float] = 0.05,
     quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
+    load_vectors: np.ndarray | None = None,
+    input_names: Sequence[str] = (),
 ) -> StateSpaceModel:
     """Continuous state space of the modal model (see the module docstring).
 
@@ -51,6 +53,11 @@ def modal_state_space(
         Modal damping ratio, one for all modes or one per mode.
     quantity : ResponseQuantity
         ``DISPLACEMENT`` or ``VELOCITY``.
+    load_vectors : ndarray, shape (n_dof, n_inputs), optional
+        Instead of ``input_dofs``: each input applies this nodal load pattern per unit (e.g. a
+        force with the moment of its offset). ``input_names`` then names the inputs.
+    input_names : sequence of str
+        Names of the ``load_vectors`` inputs (default ``u1 ..``).
     """
     X = modal.mode_shapes
     n = X.shape[1]
@@ -58,19 +65,31 @@ def modal_state_space(
     zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n,))
     if np.any(zeta < 0.0) or np.any(zeta >= 1.0):
         raise ValidationError(f"damping_ratio: expected ratios in [0, 1), got {zeta.tolist()}")
-    rows_in = [index_of(model.dof_labels, dof, "input_dofs") for dof in input_dofs]
     rows_out = [index_of(model.dof_labels, dof, "output_dofs") for dof in output_dofs]
+    if load_vectors is None:
+        rows_in = [index_of(model.dof_labels, dof, "input_dofs") for dof in input_dofs]
+        modal_loads = X[rows_in].T
+        names_in = tuple(f"F_{dof}" for dof in input_dofs)
+        units_in = tuple("N" if model.dof_units[i] == "m" else "N m" for i in rows_in)
+    else:
+        loads = np.asarray(load_vectors, dtype=float)
+        if loads.ndim != 2 or loads.shape[0] != model.n_dof:
+            raise ValidationError(
+                f"load_vectors: expected shape ({model.n_dof}, n_inputs), got {loads.shape}"
+            )
+        modal_loads = X.T @ loads
+        names_in = tuple(input_names) or tuple(f"u{j + 1}" for j in range(loads.shape[1]))
+        units_in = ("N",) * loads.shape[1]
     A = np.block(
         [[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2.0 * zeta * omega)]]
     )
-    B = np.vstack([np.zeros((n, len(rows_in))), X[rows_in].T])
+    B = np.vstack([np.zeros((n, modal_loads.shape[1])), modal_loads])
     if quantity is ResponseQuantity.DISPLACEMENT:
         C = np.hstack([X[rows_out], np.zeros((len(rows_out), n))])
     elif quantity is ResponseQuantity.VELOCITY:
         C = np.hstack([np.zeros((len(rows_out), n)), X[rows_out]])
     else:
         raise ValidationError("quantity: modal_state_space outputs displacements or velocities")
-    units_in = tuple("N" if model.dof_units[i] == "m" else "N m" for i in rows_in)
     units_out = tuple(model.dof_units[i] for i in rows_out)
     if quantity is ResponseQuantity.VELOCITY:
         units_out = tuple(f"{u}/s" for u in units_out)
@@ -78,8 +97,8 @@ def modal_state_space(
         A=A,
         B=B,
         C=C,
-        D=np.zeros((len(rows_out), len(rows_in))),
-        input_names=tuple(f"F_{dof}" for dof in input_dofs),
+        D=np.zeros((len(rows_out), modal_loads.shape[1])),
+        input_names=names_in,
         output_names=tuple(output_dofs),
         state_names=tuple(f"q{r + 1}" for r in range(n)) + tuple(f"dq{r + 1}" for r in range(n)),
         input_units=units_in,

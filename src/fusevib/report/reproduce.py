@@ -21,6 +21,7 @@ from fusevib.core.exceptions import StageError, ValidationError
 from fusevib.io.atomic import atomic_write_text
 from fusevib.report import html
 from fusevib.report.chapter2 import ChapterResult, run_chapter2
+from fusevib.report.chapter3 import run_chapter3
 from fusevib.report.chapter4 import run_chapter4
 from fusevib.report.disturbances import run_disturbances
 
@@ -99,6 +100,10 @@ def run_reproduce(
             "chapter 2 (lumped model)",
             lambda: run_chapter2(figures, quick=quick, progress=progress),
         )
+        ch3 = _stage(
+            "chapter 3 (finite-element aircraft)",
+            lambda: run_chapter3(figures, quick=quick, progress=progress),
+        )
         ch4 = _stage("chapter 4 (PVDF sensing)", lambda: run_chapter4(figures, progress=progress))
         disturbances = _stage(
             "disturbances (turbulence)",
@@ -111,11 +116,16 @@ def run_reproduce(
             "quick": quick,
             "chapters": {
                 "ch2_lumped": ch2.metrics,
+                "ch3_aircraft": ch3.metrics,
                 "ch4_sensing": ch4.metrics,
                 "disturbances": disturbances.metrics,
             },
-            "thesis_comparison": ch2.comparison + ch4.comparison,
-            "thesis_errata": {"ch2_lumped": ch2.notes, "ch4_sensing": ch4.notes},
+            "thesis_comparison": ch2.comparison + ch3.comparison + ch4.comparison,
+            "thesis_errata": {
+                "ch2_lumped": ch2.notes,
+                "ch3_aircraft": ch3.notes,
+                "ch4_sensing": ch4.notes,
+            },
         }
         atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
         sections = [
@@ -124,6 +134,13 @@ def run_reproduce(
                 "Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
                 "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.",
                 ch2,
+            ),
+            _section(
+                "Chapter 3: the finite-element aircraft",
+                "The thesis's UAV as a finite-element model: elastic wings on a rigid fuselage "
+                "on its elastic foundation; the thesis's step, sine and FRF cases, and the "
+                "force-to-fuselage model identified from random forces and validated on them.",
+                ch3,
             ),
             _section(
                 "Chapter 4: PVDF patches and the rebuilt deflection",

@@ -1,0 +1,275 @@
+"""Thesis Chapter 3: the finite-element aircraft, its load cases and the identified model.
+
+The aircraft is fusevib's default (the thesis's UAV on its elastic foundation,
+:mod:`fusevib.structure.aircraft`). The thesis applies its forces on wing faces; here each
+load point is a vertical force at a quarter of the chord ahead of the elastic axis (its torque
+included), at five nodes evenly along each wing. The cases of the thesis's Ch. 3, 5 s at 5 %
+modal damping:
+
+- step: -10 N at each of the five points of the right wing, -20 N at those of the left;
+- sine: 10 N at 10 Hz at the five points of both wings;
+- validation: steps -6 N / -12 N, and a -6 N sine at 10 Hz;
+- FRF 0-40 Hz, 1 N on each wing (0.2 N at each point).
+
+The 10-force -> fuselage model is identified from random forces at the ten points (the
+thesis's step and sine records are not persistently exciting for ten inputs: each is one time
+history scaled per point) and validated on the thesis's cases. Vertical forces on a
+mirror-symmetric aircraft do not move the fuselage fore-aft, sideways or in yaw (x, y, rz are
+exactly zero here); the model is identified for the DOF they do move: heave z, roll rx and
+pitch ry.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from fusevib.analysis.frequency import frf_state_space
+from fusevib.analysis.modal import modal_analysis
+from fusevib.analysis.modal_reduction import modal_state_space
+from fusevib.analysis.transient import Hold, discretize
+from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.metrics import fit_percent
+from fusevib.identification.simulation import simulate_model
+from fusevib.io.tables import write_columns_csv
+from fusevib.report import plots
+from fusevib.report.chapter2 import ChapterResult
+from fusevib.structure.aircraft import default_aircraft
+from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, describe_modes
+
+LOAD_NODES = (6, 12, 18, 24, 30)
+EXCITED = ("F.uz", "F.rx", "F.ry")
+NOT_EXCITED = ("F.ux", "F.uy", "F.rz")
+DT_S = 1e-3
+DURATION_S = 5.0
+N_MODES = 40
+SEED = 3
+
+
+def _load_vectors(labels: tuple[str, ...], offset_m: float) -> tuple[np.ndarray, list[str]]:
+    """Unit vertical force at each load point, with the moment of its chordwise offset."""
+    columns, names = [], []
+    for side in ("R", "L"):
+        for k in LOAD_NODES:
+            vector = np.zeros(len(labels))
+            vector[labels.index(f"{side}{k}.uz")] = 1.0
+            # r x F with r = (offset, 0, 0), F = (0, 0, 1): a moment -offset about y.
+            vector[labels.index(f"{side}{k}.ry")] = -offset_m
+            columns.append(vector)
+            names.append(f"F_{side}{k}")
+    return np.column_stack(columns), names
+
+
+def run_chapter3(
+    figures_dir: Path, *, quick: bool = False, progress: Callable[[str], None] = lambda _: None
+) -> ChapterResult:
+    """Run the Chapter 3 cases and write their figures and data into ``figures_dir``."""
+    progress("chapter 3: finite-element aircraft")
+    result = ChapterResult(metrics={}, comparison=[])
+    config = default_aircraft()
+    aircraft = build_aircraft(config)
+    model = aircraft.structural
+    modal = modal_analysis(model, n_modes=N_MODES)
+    names = describe_modes(aircraft, modal.mode_shapes, modal.natural_frequencies_hz)
+    loads, input_names = _load_vectors(model.dof_labels, 0.25 * config.wing.chord)
+    system = modal_state_space(
+        model,
+        modal,
+        [],
+        list(FUSELAGE_DOFS),
+        damping_ratio=config.damping_ratio,
+        load_vectors=loads,
+        input_names=input_names,
+    )
+    t = np.arange(0.0, DURATION_S, DT_S)
+    zoh = discretize(system, DT_S, Hold.ZOH)
+    foh = discretize(system, DT_S, Hold.FOH)
+    right, left = np.arange(5), np.arange(5, 10)
+
+    def forces(right_n: float, left_n: float, shape: np.ndarray) -> np.ndarray:
+        u = np.zeros((t.size, 10))
+        u[:, right] = right_n * shape[:, None]
+        u[:, left] = left_n * shape[:, None]
+        return u
+
+    step = np.ones(t.size)
+    sine = np.sin(2 * np.pi * 10.0 * t)
+    cases = {
+        "step -10 N / -20 N": ("step", forces(-10.0, -20.0, step), zoh),
+        "sine 10 N, 10 Hz": ("sine", forces(10.0, 10.0, sine), foh),
+        "validation step -6 N / -12 N": ("step", forces(-6.0, -12.0, step), zoh),
+        "validation sine -6 N, 10 Hz": ("sine", forces(-6.0, -6.0, sine), foh),
+    }
+    responses = {name: simulate_model(disc, u)[0] for name, (_, u, disc) in cases.items()}
+    out_index = [FUSELAGE_DOFS.index(d) for d in EXCITED]
+    for name, stem in (("step -10 N / -20 N", "ch3_step"), ("sine 10 N, 10 Hz", "ch3_sine")):
+        y = responses[name]
+        fig = plots.time_comparison(
+            t,
+            [
+                ("heave z (mm)", y[:, out_index[0]] * 1e3, "-"),
+                ("roll rx (mrad)", y[:, out_index[1]] * 1e3, "-"),
+                ("pitch ry (mrad)", y[:, out_index[2]] * 1e3, "-"),
+            ],
+            title=f"Fuselage motion, {name} on the wings (elastic supports)",
+            ylabel="mm or mrad",
+        )
+        result.figures.append(
+            (
+                f"{stem}.png",
+                f"Fuselage translations and rotations, {name} (thesis Figs. 22-33).",
+                plots.save_png(fig, figures_dir / f"{stem}.png"),
+            )
+        )
+        write_columns_csv(
+            figures_dir / f"{stem}.csv",
+            ["time_s", *[d.replace("F.", "") for d in FUSELAGE_DOFS]],
+            np.column_stack([t, y]),
+        )
+    # FRF: 1 N on each wing, spread over its five points.
+    # From 0.05 Hz: the unrestrained fore-aft rigid mode puts a pole at 0 Hz.
+    freqs = np.linspace(0.05, 40.0, 201 if quick else 801)
+    frf = frf_state_space(system, freqs)
+    both = np.full(10, 0.2)
+    H = frf.H @ both  # (n_freq, 6)
+    fig = plots.bode(
+        freqs,
+        [
+            ("heave z (m/N)", H[:, FUSELAGE_DOFS.index("F.uz")], "-"),
+            ("pitch ry (rad/N)", H[:, FUSELAGE_DOFS.index("F.ry")], "--"),
+        ],
+        title="Fuselage response to 1 N on each wing",
+        unit="per N",
+    )
+    result.figures.append(
+        (
+            "ch3_frf.png",
+            "Fuselage FRF, 1 N on each wing, 0-40 Hz (thesis Figs. 34-35).",
+            plots.save_png(fig, figures_dir / "ch3_frf.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch3_frf.csv",
+        ["frequency_hz", "z_mag_m_per_N", "z_phase_deg", "ry_mag_rad_per_N", "ry_phase_deg"],
+        np.column_stack(
+            [
+                freqs,
+                np.abs(H[:, FUSELAGE_DOFS.index("F.uz")]),
+                np.degrees(np.angle(H[:, FUSELAGE_DOFS.index("F.uz")])),
+                np.abs(H[:, FUSELAGE_DOFS.index("F.ry")]),
+                np.degrees(np.angle(H[:, FUSELAGE_DOFS.index("F.ry")])),
+            ]
+        ),
+    )
+    # Identification from random forces, validated on the thesis cases.
+    rng = np.random.default_rng(SEED)
+    n_train = 10000 if quick else 20000
+    u_train = 10.0 * rng.standard_normal((n_train, 10))
+    y_train = simulate_model(zoh, u_train)[0][:, out_index]
+    noise = rng.standard_normal(y_train.shape) * y_train.std(axis=0) * 1e-2  # 40 dB
+    estimator = SubspaceID(max_order=30).fit(
+        u_train,
+        y_train + noise,
+        dt=DT_S,
+        input_names=input_names,
+        output_names=[d.replace("F.", "").replace("u", "") for d in EXCITED],
+        input_units=["N"] * 10,
+        output_units=["m", "rad", "rad"],
+    )
+    fits: dict[str, dict[str, float]] = {}
+    silent: dict[str, list[str]] = {}
+    scale = np.max(
+        [np.sqrt(np.mean(r[:, out_index] ** 2, axis=0)) for r in responses.values()], axis=0
+    )
+    for name, (_, u, _) in cases.items():
+        truth = responses[name][:, out_index]
+        # A DOF a case does not move (roll under equal loads on both wings) has no fit.
+        moved = np.sqrt(np.mean(truth**2, axis=0)) > 1e-9 * scale
+        names_out = list(estimator.model_.output_names)
+        predicted_case = simulate_model(estimator.model_, u)[0]
+        values = fit_percent(truth[:, moved], predicted_case[:, moved])
+        kept = [k for k, keep in zip(names_out, moved, strict=True) if keep]
+        fits[name] = {k: float(v) for k, v in zip(kept, values, strict=True)}
+        silent[name] = [k for k, keep in zip(names_out, moved, strict=True) if not keep]
+    validation = "validation step -6 N / -12 N"
+    predicted = simulate_model(estimator.model_, cases[validation][1])[0]
+    fig = plots.time_comparison(
+        t,
+        [
+            ("heave z, FE model (mm)", responses[validation][:, out_index[0]] * 1e3, "-"),
+            ("heave z, identified (mm)", predicted[:, 0] * 1e3, "--"),
+            ("roll rx, FE model (mrad)", responses[validation][:, out_index[1]] * 1e3, "-"),
+            ("roll rx, identified (mrad)", predicted[:, 1] * 1e3, "--"),
+        ],
+        title="Validation step (-6 N / -12 N), not fitted on: identified model vs FE model",
+        ylabel="mm or mrad",
+    )
+    result.figures.append(
+        (
+            "ch3_identified.png",
+            "The 10-force identified model on the validation step case.",
+            plots.save_png(fig, figures_dir / "ch3_identified.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch3_identified.csv",
+        [
+            "time_s",
+            "z_fe_m",
+            "z_identified_m",
+            "rx_fe_rad",
+            "rx_identified_rad",
+            "ry_fe_rad",
+            "ry_identified_rad",
+        ],
+        np.column_stack(
+            [t]
+            + [
+                column
+                for k in range(3)
+                for column in (responses[validation][:, out_index[k]], predicted[:, k])
+            ]
+        ),
+    )
+    untouched = float(
+        max(
+            np.max(np.abs(r[:, [FUSELAGE_DOFS.index(d) for d in NOT_EXCITED]]))
+            for r in responses.values()
+        )
+    )
+    result.metrics = {
+        "n_dof": model.n_dof,
+        "modes": [
+            {"natural_frequency_hz": float(f), "description": d}
+            for f, d in zip(modal.natural_frequencies_hz[:12], names[:12], strict=True)
+        ],
+        "load_points": {"nodes": list(LOAD_NODES), "chordwise_offset_m": 0.25 * config.wing.chord},
+        "steady_state_step": {
+            d: float(responses["step -10 N / -20 N"][-1, FUSELAGE_DOFS.index(d)])
+            for d in FUSELAGE_DOFS
+        },
+        "identification": {
+            "order": estimator.order_,
+            "horizon": list(estimator.horizon_),
+            "fit_percent": fits,
+            "not_moved_in_case": silent,
+            "not_excited_max_abs": untouched,
+        },
+    }
+    result.notes = [
+        "Vertical forces on the mirror-symmetric aircraft leave the fuselage's fore-aft, side and "
+        f"yaw motion at zero (largest value {untouched:.1e}); the thesis plots all six. The "
+        "identified model covers heave, roll and pitch.",
+        "The thesis identifies from its step and sine records; with five points per wing "
+        "loaded by one time history they cannot determine a ten-input model. fusevib "
+        "identifies from random forces at the ten points and validates on the thesis's cases: "
+        + "; ".join(
+            f"{case}: " + ", ".join(f"{k} {v:.2f} %" for k, v in fit.items())
+            for case, fit in fits.items()
+            if case.startswith("validation")
+        )
+        + ".",
+    ]
+    return result
