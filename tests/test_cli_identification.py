@@ -16,6 +16,11 @@ from .conftest import symmetric_3dof_eigenvalues
 from .identification.conftest import DT_3DOF_S, noisy, three_dof
 
 
+def _identify_args(data: Path, *extra: str) -> list[str]:
+    """``fusevib identify DATA --input F1,F3 --output z EXTRA...``."""
+    return ["identify", str(data), "--input", "F1,F3", "--output", "z", *extra]
+
+
 def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
     code = main(args)
     captured = capsys.readouterr()
@@ -46,20 +51,7 @@ def test_identify_compare_predict(
     estimation, validation = records
     model = tmp_path / f"model{suffix}"
     code, out, err = run(
-        [
-            "identify",
-            str(estimation),
-            "--input",
-            "F1,F3",
-            "--output",
-            "z",
-            "--order",
-            "auto",
-            "--method",
-            "moesp",
-            "--out",
-            str(model),
-        ],
+        _identify_args(estimation, "--order", "auto", "--method", "moesp", "--out", str(model)),
         capsys,
     )
     assert code == 0, err
@@ -96,13 +88,8 @@ def test_identify_with_refinement_and_given_order(
     estimation, validation = records
     model = tmp_path / "m.json"
     code, out, err = run(
-        [
-            "identify",
-            str(estimation),
-            "--input",
-            "F1,F3",
-            "--output",
-            "z",
+        _identify_args(
+            estimation,
             "--order",
             "4",
             "--method",
@@ -113,7 +100,7 @@ def test_identify_with_refinement_and_given_order(
             "--json",
             "--out",
             str(model),
-        ],
+        ),
         capsys,
     )
     assert code == 0, err
@@ -216,18 +203,7 @@ def test_compare_refuses_data_at_another_sample_time(
     model = tmp_path / "m.json"
     assert (
         run(
-            [
-                "identify",
-                str(estimation),
-                "--input",
-                "F1,F3",
-                "--output",
-                "z",
-                "--order",
-                "4",
-                "--out",
-                str(model),
-            ],
+            _identify_args(estimation, "--order", "4", "--out", str(model)),
             capsys,
         )[0]
         == 0
@@ -283,13 +259,8 @@ def test_identify_reports_the_modes_and_can_skip_the_noise_model(
     estimation, _ = records
     model = tmp_path / "m.json"
     code, out, err = run(
-        [
-            "identify",
-            str(estimation),
-            "--input",
-            "F1,F3",
-            "--output",
-            "z",
+        _identify_args(
+            estimation,
             "--no-noise-model",
             "--order-criterion",
             "validation",
@@ -298,7 +269,7 @@ def test_identify_reports_the_modes_and_can_skip_the_noise_model(
             "--json",
             "--out",
             str(model),
-        ],
+        ),
         capsys,
     )
     assert code == 0, err
