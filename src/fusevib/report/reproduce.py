@@ -23,6 +23,7 @@ from fusevib.report import html
 from fusevib.report.chapter2 import ChapterResult, run_chapter2
 from fusevib.report.chapter3 import run_chapter3
 from fusevib.report.chapter4 import run_chapter4
+from fusevib.report.chapter5 import run_chapter5
 from fusevib.report.disturbances import run_disturbances
 
 METRICS_SCHEMA = "fusevib.metrics/1"
@@ -105,6 +106,10 @@ def run_reproduce(
             lambda: run_chapter3(figures, quick=quick, progress=progress),
         )
         ch4 = _stage("chapter 4 (PVDF sensing)", lambda: run_chapter4(figures, progress=progress))
+        ch5 = _stage(
+            "chapter 5 (predictor under turbulence)",
+            lambda: run_chapter5(figures, quick=quick, progress=progress),
+        )
         disturbances = _stage(
             "disturbances (turbulence)",
             lambda: run_disturbances(figures, quick=quick, progress=progress),
@@ -118,13 +123,16 @@ def run_reproduce(
                 "ch2_lumped": ch2.metrics,
                 "ch3_aircraft": ch3.metrics,
                 "ch4_sensing": ch4.metrics,
+                "ch5_predictor": ch5.metrics,
                 "disturbances": disturbances.metrics,
             },
+            "predictor": {"validation": ch5.metrics["validation"]},
             "thesis_comparison": ch2.comparison + ch3.comparison + ch4.comparison,
             "thesis_errata": {
                 "ch2_lumped": ch2.notes,
                 "ch3_aircraft": ch3.notes,
                 "ch4_sensing": ch4.notes,
+                "ch5_predictor": ch5.notes,
             },
         }
         atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
@@ -147,6 +155,13 @@ def run_reproduce(
                 "Patch voltages from the exact slopes of closed-form beams; the deflection rebuilt "
                 "from them by fusevib (slope changes) and by the thesis's Eqs. 4.6-4.7.",
                 ch4,
+            ),
+            _section(
+                "Chapter 5 and beyond: the fuselage predicted from 60 wing patches",
+                "The FE aircraft in turbulence and a 1-cos gust; 30 PVDF patches per wing with a "
+                "high-pass charge amplifier and noise; a predictor fitted on one turbulence record "
+                "and validated on records it never saw.",
+                ch5,
             ),
             _section(
                 "Beyond the thesis: atmospheric turbulence",
