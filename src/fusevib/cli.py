@@ -858,8 +858,9 @@ def reproduce(
 ) -> None:
     """Reproduce the thesis chain on the built-in models: figures and metrics.json.
 
-    Today this runs Chapter 2 (the 3-DOF lumped model). The report directory is written
-    complete or not at all.
+    Chapters 2 (3-DOF lumped model), 3 (finite-element aircraft), 4 (PVDF sensing) and 5
+    (the fuselage predictor under turbulence and gusts), and the turbulence spectra. The
+    report directory is written complete or not at all.
 
     Example: fusevib reproduce --out fusevib-report
     """
