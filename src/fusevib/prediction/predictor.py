@@ -24,7 +24,7 @@ from fusevib import __version__
 from fusevib.core.exceptions import NotFittedError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
-from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.experiments import as_records
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import simulate_model
@@ -54,6 +54,8 @@ class FuselagePredictor:
         Predict ``lead_samples`` ahead (``y[k + lead]`` from sensors up to ``k``).
     feedthrough : bool, default True
         Direct sensor-to-output term (sensors and fuselage respond together).
+    order_criterion : OrderCriterion or str, default SINGULAR_VALUES
+        How ``order="auto"`` chooses (``"validation"``: held-out simulation fit).
 
     Attributes
     ----------
@@ -74,6 +76,7 @@ class FuselagePredictor:
         max_order: int = 30,
         lead_samples: int = 0,
         feedthrough: bool = True,
+        order_criterion: OrderCriterion | str = OrderCriterion.SINGULAR_VALUES,
     ) -> None:
         self.order = order
         self.method = method
@@ -81,6 +84,7 @@ class FuselagePredictor:
         self.max_order = max_order
         self.lead_samples = lead_samples
         self.feedthrough = feedthrough
+        self.order_criterion = order_criterion
 
     def get_params(self) -> dict[str, Any]:
         """Constructor parameters."""
@@ -91,6 +95,7 @@ class FuselagePredictor:
             "max_order": self.max_order,
             "lead_samples": self.lead_samples,
             "feedthrough": self.feedthrough,
+            "order_criterion": self.order_criterion,
         }
 
     # ------------------------------------------------------------------ fit
@@ -157,6 +162,7 @@ class FuselagePredictor:
             max_order=self.max_order,
             feedthrough=self.feedthrough,
             noise_model=False,
+            order_criterion=self.order_criterion,
         ).fit(
             shifted_u,
             shifted_y,

@@ -27,6 +27,7 @@ from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.core.signals import TimeSignals
+from fusevib.identification.estimator import OrderCriterion
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import simulate_model
 from fusevib.identification.subspace import StabilityWarning
@@ -144,7 +145,9 @@ def run_chapter5(
     index = [FUSELAGE_DOFS.index(d) for d in ("F.uz", "F.rx", "F.ry")]
     with warnings.catch_warnings():  # candidates of the automatic order may reflect a pole
         warnings.simplefilter("ignore", StabilityWarning)
-        predictor = FuselagePredictor(max_order=40).fit(
+        predictor = FuselagePredictor(
+            max_order=16 if quick else 40, order_criterion=OrderCriterion.VALIDATION
+        ).fit(
             train_v,
             train_f[:, index],
             dt=DT_S,
@@ -240,6 +243,9 @@ def run_chapter5(
         "predictor fitted on turbulence has not seen loads concentrated at points. Adding random "
         "nodal forces to the training lifts the sine's pitch fit to 84 % but lowers the "
         "turbulence fits to 92-97 %; a predictor for both is future work.",
+        f"The predictor's order ({predictor.order_}) is chosen by held-out simulation fit. The "
+        "singular-value criterion picks a higher order (23) that overfits: on the 300 s training "
+        "record it validates at 89 % in moderate turbulence.",
         f"The charge amplifier's high-pass (tau = {TAU_S:g} s) matters for roll: the soft roll "
         "mode of the elastic foundation (1.6 Hz) carries slow motion the patches see only through "
         "the wing curvature; with tau = 2 s the roll fit falls to about 87 %.",
