@@ -37,7 +37,12 @@ from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter2 import ChapterResult
 from fusevib.structure.aircraft import default_aircraft
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, describe_modes
+from fusevib.structure.fe.aircraft_model import (
+    FUSELAGE_DOFS,
+    build_aircraft,
+    describe_modes,
+    vertical_force_loads,
+)
 
 LOAD_NODES = (6, 12, 18, 24, 30)
 EXCITED = ("F.uz", "F.rx", "F.ry")
@@ -46,20 +51,6 @@ DT_S = 1e-3
 DURATION_S = 5.0
 N_MODES = 40
 SEED = 3
-
-
-def _load_vectors(labels: tuple[str, ...], offset_m: float) -> tuple[np.ndarray, list[str]]:
-    """Unit vertical force at each load point, with the moment of its chordwise offset."""
-    columns, names = [], []
-    for side in ("R", "L"):
-        for k in LOAD_NODES:
-            vector = np.zeros(len(labels))
-            vector[labels.index(f"{side}{k}.uz")] = 1.0
-            # r x F with r = (offset, 0, 0), F = (0, 0, 1): a moment -offset about y.
-            vector[labels.index(f"{side}{k}.ry")] = -offset_m
-            columns.append(vector)
-            names.append(f"F_{side}{k}")
-    return np.column_stack(columns), names
 
 
 def run_chapter3(
@@ -73,7 +64,7 @@ def run_chapter3(
     model = aircraft.structural
     modal = modal_analysis(model, n_modes=N_MODES)
     names = describe_modes(aircraft, modal.mode_shapes, modal.natural_frequencies_hz)
-    loads, input_names = _load_vectors(model.dof_labels, 0.25 * config.wing.chord)
+    loads, input_names = vertical_force_loads(aircraft, LOAD_NODES, 0.25 * config.wing.chord)
     system = modal_state_space(
         model,
         modal,

@@ -41,7 +41,7 @@ from fusevib.report.chapter2 import ChapterResult
 from fusevib.sensing.electronics import MeasurementChain
 from fusevib.sensing.piezo import PatchLayout, patch_voltages
 from fusevib.structure.aircraft import default_aircraft
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft
+from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, vertical_force_loads
 
 AIRSPEED_M_S, ALTITUDE_M, DT_S = 25.0, 100.0, 0.005
 TAU_S = 10.0
@@ -60,20 +60,13 @@ def run_chapter5(
     config = default_aircraft()
     aircraft = build_aircraft(config)
     model = aircraft.structural
-    labels = model.dof_labels
     n = config.wing.n_elements
     half = 0.5 * config.fuselage.width
     stations = aircraft.wing_stations_m
     offset = 0.25 * config.wing.chord
-    columns, span_positions = [], []
-    for side, sign in (("R", 1.0), ("L", -1.0)):
-        for k in range(1, n + 1):
-            load = np.zeros(model.n_dof)
-            load[labels.index(f"{side}{k}.uz")] = 1.0
-            load[labels.index(f"{side}{k}.ry")] = -offset
-            columns.append(load)
-            span_positions.append(sign * (half + stations[k]))
-    y_nodes = np.array(span_positions)
+    loads, _ = vertical_force_loads(aircraft, range(1, n + 1), offset)
+    outboard = half + stations[1:]
+    y_nodes = np.concatenate([outboard, -outboard])  # right wing nodes, then left
     outputs = [
         *FUSELAGE_DOFS,
         *[f"R{k}.rx" for k in range(1, n + 1)],
@@ -85,7 +78,7 @@ def run_chapter5(
         [],
         outputs,
         damping_ratio=config.damping_ratio,
-        load_vectors=np.column_stack(columns),
+        load_vectors=loads,
     )
     discrete = discretize(system, DT_S, Hold.ZOH)
     widths = strips_at_nodes(half + stations[1:], config.wing.chord).widths_m

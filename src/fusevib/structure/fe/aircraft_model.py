@@ -24,6 +24,7 @@ and left wing nodes ``k = 1 .. n_elements`` from root to tip.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -246,3 +247,30 @@ def describe_modes(
         ordinal = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
         phrases.append(f"wing {ordinal} {_WING_WORDS[wing_dof]}, {symmetry}")
     return tuple(phrases)
+
+
+def vertical_force_loads(
+    model: AircraftModel, nodes: Sequence[int], chordwise_offset_m: float
+) -> tuple[np.ndarray, list[str]]:
+    """Unit vertical (z) forces at wing nodes, applied ``chordwise_offset_m`` ahead of the elastic axis.
+
+    One column per load point, right wing first then left, at the given node numbers
+    (1 = first node outboard of the root). Each column is the force and the moment of its
+    offset, ``r x F`` with ``r = (offset, 0, 0)``, ``F = (0, 0, 1)``: ``-offset`` about y.
+
+    Returns
+    -------
+    loads : ndarray, shape (n_dof, 2 len(nodes))
+    names : list of str
+        ``F_R<k>`` then ``F_L<k>``.
+    """
+    labels = model.structural.dof_labels
+    columns, names = [], []
+    for side in ("R", "L"):
+        for k in nodes:
+            vector = np.zeros(len(labels))
+            vector[labels.index(f"{side}{k}.uz")] = 1.0
+            vector[labels.index(f"{side}{k}.ry")] = -chordwise_offset_m
+            columns.append(vector)
+            names.append(f"F_{side}{k}")
+    return np.column_stack(columns), names
