@@ -92,3 +92,97 @@ def test_point_mass_adds_mass() -> None:
     labels = aircraft.structural.dof_labels
     heave = np.array([1.0 if label.endswith(".uz") else 0.0 for label in labels])
     assert heave @ aircraft.structural.M @ heave == pytest.approx(15.5, rel=1e-4)
+
+
+# An explicit uniform section given in TOML, the fuselage clamped: two cantilever wings.
+FIXED_TOML = """
+[wing]
+semi_span = 1.651
+chord = 0.65
+n_elements = {n}
+[wing.section]
+EI_flap = 960.0
+EI_chord = 9.5e5
+GJ = 1450.0
+EA = 2.7e7
+mass_per_length = 1.2
+polar_inertia_per_length = 0.043
+[supports]
+kind = "fixed"
+"""
+
+
+def _cantilever_frequencies(n_elements: int) -> tuple[np.ndarray, float]:
+    """First three flap frequencies and the first torsion frequency (Hz) of the FE wings."""
+    from fusevib.structure.aircraft import parse_aircraft
+
+    aircraft = build_aircraft(parse_aircraft(FIXED_TOML.format(n=n_elements)))
+    modal = modal_analysis(aircraft.structural, n_modes=16)
+    f = modal.natural_frequencies_hz
+    names = describe_modes(aircraft, modal.mode_shapes, f)
+    flap = [f[names.index(f"wing {o} bending, symmetric")] for o in ("1st", "2nd", "3rd")]
+    torsion = f[names.index("wing 1st torsion, symmetric")]
+    # Mirror pairs: each symmetric mode has an antisymmetric twin at the same frequency.
+    twin = f[names.index("wing 1st bending, antisymmetric")]
+    assert twin == pytest.approx(flap[0], rel=1e-9)
+    return np.array(flap), float(torsion)
+
+
+def _closed_forms() -> tuple[np.ndarray, float]:
+    L, EI, m, GJ, Ip = 1.651, 960.0, 1.2, 1450.0, 0.043
+    flap = BETA_L**2 / (2 * math.pi) * math.sqrt(EI / (m * L**4))
+    # Uniform clamped-free shaft: omega_1 = (pi / 2L) sqrt(GJ / I_p).
+    torsion = 1.0 / (4 * L) * math.sqrt(GJ / Ip)
+    return flap, torsion
+
+
+def test_fixed_aircraft_wings_match_euler_bernoulli_and_torsion_closed_forms() -> None:
+    flap, torsion = _cantilever_frequencies(30)
+    flap_exact, torsion_exact = _closed_forms()
+    assert np.all(np.abs(flap / flap_exact - 1.0) < 1e-2)
+    assert abs(torsion / torsion_exact - 1.0) < 2e-2
+
+
+def test_cantilever_frequencies_converge_with_the_mesh() -> None:
+    flap_exact, torsion_exact = _closed_forms()
+    errors = []
+    for n in (5, 10, 20, 40):
+        flap, torsion = _cantilever_frequencies(n)
+        errors.append(np.r_[flap / flap_exact - 1.0, torsion / torsion_exact - 1.0])
+    table = np.array(errors)  # signed relative differences from the closed forms
+    # Bending converges to the Timoshenko beam's values, a little below Euler-Bernoulli (shear
+    # and rotary inertia: -0.013 %, -0.087 %, -0.21 % here); torsion to its closed form. Each
+    # halving of the element size shrinks the change by more than three (h^2 convergence).
+    changes = np.abs(np.diff(table, axis=0))
+    assert np.all(changes[1:] < changes[:-1] / 3.0)
+    assert np.all(np.abs(table[-1]) < 1e-2)
+    assert abs(table[-1, 3]) < 1e-4
+
+
+def test_free_aircraft_mass_and_inertia_are_the_sum_of_the_parts() -> None:
+    from fusevib.structure.fe.aircraft_model import rigid_body_modes
+
+    config = _with(SupportKind.FREE)
+    aircraft = build_aircraft(config)  # type: ignore[arg-type]
+    R = rigid_body_modes(aircraft)
+    rigid = R.T @ (aircraft.structural.M @ R)
+    wing, fus = config.wing, config.fuselage  # type: ignore[attr-defined]
+    m, L, half, Ip = (
+        wing.section.mass_per_length,
+        wing.semi_span,
+        0.5 * fus.width,
+        wing.section.polar_inertia_per_length,
+    )
+    wings = 2 * m * L
+    # Each wing is a line mass from |y| = half to half + L: int m y^2 dy about x and about z.
+    second_moment = 2 * m * ((half + L) ** 3 - half**3) / 3.0
+    # Its sections' own inertia: the polar inertia about the span (pitch), split between the
+    # flap rotary inertia (about x, roll) and the chord one (about z, yaw) by EI_flap : EI_chord.
+    flap_share = wing.section.EI_flap / (wing.section.EI_flap + wing.section.EI_chord)
+    ixx, iyy, izz = fus.inertia
+    assert np.allclose(np.diag(rigid)[:3], fus.mass + wings, rtol=1e-9)
+    assert rigid[3, 3] == pytest.approx(ixx + second_moment + 2 * L * Ip * flap_share, rel=1e-9)
+    assert rigid[4, 4] == pytest.approx(iyy + 2 * L * Ip, rel=1e-9)
+    assert rigid[5, 5] == pytest.approx(
+        izz + second_moment + 2 * L * Ip * (1 - flap_share), rel=1e-9
+    )
