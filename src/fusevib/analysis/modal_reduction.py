@@ -36,6 +36,9 @@ def modal_state_space(
     quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
     load_vectors: np.ndarray | None = None,
     input_names: Sequence[str] = (),
+    output_vectors: np.ndarray | None = None,
+    output_names: Sequence[str] = (),
+    output_units: Sequence[str] = (),
 ) -> StateSpaceModel:
     """Continuous state space of the modal model (see the module docstring).
 
@@ -58,6 +61,11 @@ def modal_state_space(
         force with the moment of its offset). ``input_names`` then names the inputs.
     input_names : sequence of str
         Names of the ``load_vectors`` inputs (default ``u1 ..``).
+    output_vectors : ndarray, shape (n_extra, n_dof), optional
+        More outputs, each a linear reading of the DOF vector (e.g. wing curvature at a span
+        station, :func:`fusevib.structure.fe.wing_fields.wing_field`), after ``output_dofs``.
+    output_names, output_units : sequence of str
+        Names and units of the ``output_vectors`` outputs (default ``r1 ..``, no unit).
     """
     X = modal.mode_shapes
     n = X.shape[1]
@@ -66,6 +74,18 @@ def modal_state_space(
     if np.any(zeta < 0.0) or np.any(zeta >= 1.0):
         raise ValidationError(f"damping_ratio: expected ratios in [0, 1), got {zeta.tolist()}")
     rows_out = [index_of(model.dof_labels, dof, "output_dofs") for dof in output_dofs]
+    readings = X[rows_out]
+    names_out = tuple(output_dofs)
+    units_out = tuple(model.dof_units[i] for i in rows_out)
+    if output_vectors is not None:
+        extra = np.asarray(output_vectors, dtype=float)
+        if extra.ndim != 2 or extra.shape[1] != model.n_dof:
+            raise ValidationError(
+                f"output_vectors: expected shape (n_outputs, {model.n_dof}), got {extra.shape}"
+            )
+        readings = np.vstack([readings, extra @ X])
+        names_out += tuple(output_names) or tuple(f"r{j + 1}" for j in range(extra.shape[0]))
+        units_out += tuple(output_units) or ("",) * extra.shape[0]
     if load_vectors is None:
         rows_in = [index_of(model.dof_labels, dof, "input_dofs") for dof in input_dofs]
         modal_loads = X[rows_in].T
@@ -85,21 +105,20 @@ def modal_state_space(
     )
     B = np.vstack([np.zeros((n, modal_loads.shape[1])), modal_loads])
     if quantity is ResponseQuantity.DISPLACEMENT:
-        C = np.hstack([X[rows_out], np.zeros((len(rows_out), n))])
+        C = np.hstack([readings, np.zeros((readings.shape[0], n))])
     elif quantity is ResponseQuantity.VELOCITY:
-        C = np.hstack([np.zeros((len(rows_out), n)), X[rows_out]])
+        C = np.hstack([np.zeros((readings.shape[0], n)), readings])
     else:
         raise ValidationError("quantity: modal_state_space outputs displacements or velocities")
-    units_out = tuple(model.dof_units[i] for i in rows_out)
     if quantity is ResponseQuantity.VELOCITY:
         units_out = tuple(f"{u}/s" for u in units_out)
     return StateSpaceModel(
         A=A,
         B=B,
         C=C,
-        D=np.zeros((len(rows_out), modal_loads.shape[1])),
+        D=np.zeros((readings.shape[0], modal_loads.shape[1])),
         input_names=names_in,
-        output_names=tuple(output_dofs),
+        output_names=names_out,
         state_names=tuple(f"q{r + 1}" for r in range(n)) + tuple(f"dq{r + 1}" for r in range(n)),
         input_units=units_in,
         output_units=units_out,
