@@ -134,4 +134,4 @@ def test_modal_model_outputs_wing_curvature(cantilever: tuple[object, np.ndarray
     )
     gain = -system.C @ np.linalg.solve(system.A, system.B)  # static gain, (2 outputs, 2 inputs)
     assert system.output_names == ("R1.uz", "kappa_R_0.3")
-    assert gain[1].sum() == pytest.approx(float(reading @ x), rel=1e-8)
+    assert gain[1].sum() == pytest.approx(float((reading @ x)[0]), rel=1e-8)
