@@ -49,14 +49,14 @@ def _modal_step(case: dict[str, object], n_modes: int, dt: float) -> np.ndarray:
     modes = modal_analysis(model, n_modes=n_modes) if n_modes < model.n_dof else full
     labels = [model.dof_labels[r] for r in case["rows"]]  # type: ignore[attr-defined]
     system = modal_state_space(model, modes, [], labels, load_vectors=case["loads"])  # type: ignore[arg-type]
-    n = int(round(DURATION_S / dt)) + 1
+    n = round(DURATION_S / dt) + 1
     u = np.tile([-10.0] * 5 + [-20.0] * 5, (n, 1))
     return simulate_model(discretize(system, dt, Hold.ZOH), u)[0]
 
 
 def _newmark_step(case: dict[str, object], dt: float) -> np.ndarray:
     model = case["aircraft"].structural  # type: ignore[attr-defined]
-    n = int(round(DURATION_S / dt)) + 1
+    n = round(DURATION_S / dt) + 1
     u = np.tile([-10.0] * 5 + [-20.0] * 5, (n, 1))
     x = newmark(model.M, case["C"], model.K, case["loads"], u, dt)  # type: ignore[arg-type]
     return x[:, case["rows"]]  # type: ignore[index]

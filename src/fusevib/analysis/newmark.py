@@ -79,7 +79,9 @@ def newmark(
     acc = scipy.sparse.linalg.spsolve(Ms, forces[0]) if np.any(forces[0]) else np.zeros(n)
     for k in range(u.shape[0] - 1):
         xk = x[k]
-        rhs = forces[k + 1] + Ms @ (a0 * xk + a2 * v + a3 * acc) + Cs @ (a1 * xk + a4 * v + a5 * acc)
+        rhs = (
+            forces[k + 1] + Ms @ (a0 * xk + a2 * v + a3 * acc) + Cs @ (a1 * xk + a4 * v + a5 * acc)
+        )
         x_next = solve(rhs)
         acc_next = a0 * (x_next - xk) - a2 * v - a3 * acc
         v = v + a6 * acc + a7 * acc_next

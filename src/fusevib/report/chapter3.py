@@ -26,9 +26,15 @@ from pathlib import Path
 
 import numpy as np
 
+from fusevib.analysis.aircraft_response import (
+    CASES,
+    AircraftLoadCase,
+    aircraft_state_space,
+    case_forces,
+    load_nodes,
+)
 from fusevib.analysis.frequency import frf_state_space
 from fusevib.analysis.modal import modal_analysis
-from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
@@ -37,14 +43,8 @@ from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter2 import ChapterResult
 from fusevib.structure.aircraft import default_aircraft
-from fusevib.structure.fe.aircraft_model import (
-    FUSELAGE_DOFS,
-    build_aircraft,
-    describe_modes,
-    vertical_force_loads,
-)
+from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, describe_modes
 
-LOAD_NODES = (6, 12, 18, 24, 30)
 EXCITED = ("F.uz", "F.rx", "F.ry")
 NOT_EXCITED = ("F.ux", "F.uy", "F.rz")
 DT_S = 1e-3
@@ -64,36 +64,16 @@ def run_chapter3(
     model = aircraft.structural
     modal = modal_analysis(model, n_modes=N_MODES)
     names = describe_modes(aircraft, modal.mode_shapes, modal.natural_frequencies_hz)
-    loads, input_names = vertical_force_loads(aircraft, LOAD_NODES, 0.25 * config.wing.chord)
-    system = modal_state_space(
-        model,
-        modal,
-        [],
-        list(FUSELAGE_DOFS),
-        damping_ratio=config.damping_ratio,
-        load_vectors=loads,
-        input_names=input_names,
-    )
+    system = aircraft_state_space(aircraft, n_modes=N_MODES)
+    input_names = list(system.input_names)
     t = np.arange(0.0, DURATION_S, DT_S)
-    zoh = discretize(system, DT_S, Hold.ZOH)
-    foh = discretize(system, DT_S, Hold.FOH)
-    right, left = np.arange(5), np.arange(5, 10)
-
-    def forces(right_n: float, left_n: float, shape: np.ndarray) -> np.ndarray:
-        u = np.zeros((t.size, 10))
-        u[:, right] = right_n * shape[:, None]
-        u[:, left] = left_n * shape[:, None]
-        return u
-
-    step = np.ones(t.size)
-    sine = np.sin(2 * np.pi * 10.0 * t)
+    discrete = {hold: discretize(system, DT_S, hold) for hold in (Hold.ZOH, Hold.FOH)}
+    zoh = discrete[Hold.ZOH]
     cases = {
-        "step -10 N / -20 N": ("step", forces(-10.0, -20.0, step), zoh),
-        "sine 10 N, 10 Hz": ("sine", forces(10.0, 10.0, sine), foh),
-        "validation step -6 N / -12 N": ("step", forces(-6.0, -12.0, step), zoh),
-        "validation sine -6 N, 10 Hz": ("sine", forces(-6.0, -6.0, sine), foh),
+        CASES[case].label: (case.value, case_forces(case, t), discrete[CASES[case].hold])
+        for case in AircraftLoadCase
     }
-    responses = {name: simulate_model(disc, u)[0] for name, (_, u, disc) in cases.items()}
+    responses = {name: simulate_model(disc, u)[0][:, :6] for name, (_, u, disc) in cases.items()}
     out_index = [FUSELAGE_DOFS.index(d) for d in EXCITED]
     for name, stem in (("step -10 N / -20 N", "ch3_step"), ("sine 10 N, 10 Hz", "ch3_sine")):
         y = responses[name]
@@ -120,11 +100,12 @@ def run_chapter3(
             np.column_stack([t, y]),
         )
     # FRF: 1 N on each wing, spread over its five points.
-    # From 0.05 Hz: the unrestrained fore-aft rigid mode puts a pole at 0 Hz.
-    freqs = np.linspace(0.05, 40.0, 201 if quick else 801)
+    # From 0 Hz: the unrestrained fore-aft rigid mode, at 0 Hz, is not excited by vertical
+    # forces and is not in the model.
+    freqs = np.linspace(0.0, 40.0, 201 if quick else 801)
     frf = frf_state_space(system, freqs)
     both = np.full(10, 0.2)
-    H = frf.H @ both  # (n_freq, 6)
+    H = (frf.H @ both)[:, :6]  # fuselage DOF
     fig = plots.bode(
         freqs,
         [
@@ -236,7 +217,10 @@ def run_chapter3(
             {"natural_frequency_hz": float(f), "description": d}
             for f, d in zip(modal.natural_frequencies_hz[:12], names[:12], strict=True)
         ],
-        "load_points": {"nodes": list(LOAD_NODES), "chordwise_offset_m": 0.25 * config.wing.chord},
+        "load_points": {
+            "nodes": list(load_nodes(aircraft)),
+            "chordwise_offset_m": 0.25 * config.wing.chord,
+        },
         "steady_state_step": {
             d: float(responses["step -10 N / -20 N"][-1, FUSELAGE_DOFS.index(d)])
             for d in FUSELAGE_DOFS

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from fusevib.analysis.aircraft_response import AircraftLoadCase, case_forces, load_nodes
 from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize
@@ -124,14 +125,12 @@ def run_chapter5(
     records["1-cos gust, H = 20 m (CS 25.341)"] = ("gust", *fly(gust_field, 7))
     # The thesis's Ch. 3 forces at five nodes per wing: a step (-10 N / -20 N) and a 10 Hz sine.
     t_forces = np.arange(0.0, 10.0, DT_S)
-    points = [k - 1 for k in (6, 12, 18, 24, 30)]
+    points = [k - 1 for k in load_nodes(aircraft)]
+    columns = points + [n + k for k in points]  # the ten load points among the 2 n nodes
     step_forces = np.zeros((t_forces.size, 2 * n))
-    step_forces[:, points] = -10.0
-    step_forces[:, [n + k for k in points]] = -20.0
+    step_forces[:, columns] = case_forces(AircraftLoadCase.STEP, t_forces)
     sine_forces = np.zeros((t_forces.size, 2 * n))
-    sine_forces[:, points + [n + k for k in points]] = (
-        10.0 * np.sin(2 * np.pi * 10.0 * t_forces)[:, None]
-    )
+    sine_forces[:, columns] = case_forces(AircraftLoadCase.SINE, t_forces)
     records["step -10 N / -20 N (thesis Ch. 3)"] = ("step", *fly(step_forces, 8))
     records["sine 10 N, 10 Hz (thesis Ch. 3)"] = ("sine", *fly(sine_forces, 9))
     _, train_v, train_f = records["training: moderate turbulence"]

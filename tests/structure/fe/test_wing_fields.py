@@ -1,8 +1,8 @@
 """Wing fields at any span station against the closed-form static cantilever.
 
 A cantilever under a tip force P has w(s) = P s^2 (3L - s) / (6 EI), w'(s) = P s (2L - s) /
-(2 EI) and w''(s) = P (L - s) / EI (Euler-Bernoulli); the Timoshenko beam adds the shear deflection P s / (kappa G A), and
-its nodal rotations are the bending slopes above.
+(2 EI) and w''(s) = P (L - s) / EI (Euler-Bernoulli); the Timoshenko beam adds the shear
+deflection P s / (kappa G A), and its nodal rotations are the bending slopes above.
 """
 
 from __future__ import annotations
@@ -40,7 +40,9 @@ STATIONS = np.array([0.0, 0.1, 0.4321, 0.8, 1.2345, 1.651])
 
 
 @pytest.mark.parametrize("side", list(WingSide))
-def test_fields_match_the_static_cantilever(cantilever: tuple[object, np.ndarray], side: WingSide) -> None:
+def test_fields_match_the_static_cantilever(
+    cantilever: tuple[object, np.ndarray], side: WingSide
+) -> None:
     aircraft, x = cantilever
     s = aircraft.config.wing.section  # type: ignore[attr-defined]
     L = aircraft.config.wing.semi_span  # type: ignore[attr-defined]
@@ -110,7 +112,8 @@ def test_curvature_under_a_distributed_load_converges_at_second_order() -> None:
         exact = (L - STATIONS) ** 2 / (2 * config.wing.section.EI_flap)
         errors.append(np.max(np.abs(kappa - exact)) / exact.max())
     assert errors[-1] < 1e-3
-    assert errors[0] / errors[1] > 3.5 and errors[1] / errors[2] > 3.5
+    assert errors[0] / errors[1] > 3.5
+    assert errors[1] / errors[2] > 3.5
 
 
 def test_modal_model_outputs_wing_curvature(cantilever: tuple[object, np.ndarray]) -> None:

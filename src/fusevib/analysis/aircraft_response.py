@@ -1,0 +1,162 @@
+"""Responses of the FE aircraft to point forces on its wings: the thesis's Ch. 3 cases.
+
+The thesis applies its forces on wing faces at five points per wing. Here each load point is a
+vertical force (N, positive up) at ``chordwise_offset_m`` ahead of the elastic axis (a quarter
+of the chord by default, the aerodynamic centre), with the torque of its offset, at five nodes
+evenly along each wing (``k n / 5`` for ``k = 1 .. 5``: the tip is the last). Inputs are named
+``F_R<k>`` (right wing, root to tip) then ``F_L<k>``.
+
+The cases (:class:`AircraftLoadCase`), 5 s at the aircraft's modal damping (5 % by default):
+
+- ``step``: -10 N at each of the five points of the right wing, -20 N at those of the left;
+- ``sine``: 10 N at 10 Hz at the five points of both wings (``sin(2 pi 10 t)``);
+- ``validation-step``: -6 N / -12 N; ``validation-sine``: -6 N at 10 Hz on both wings.
+
+The model is the modal state space of the lowest ``n_modes`` modes
+(:func:`fusevib.analysis.modal_reduction.modal_state_space`); outputs are the fuselage's six
+DOF (m, rad) then the vertical deflection of every load point (m).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from fusevib.analysis.modal import ModalResult, modal_analysis
+from fusevib.analysis.modal_reduction import modal_state_space
+from fusevib.analysis.transient import Hold
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.statespace import StateSpaceModel
+from fusevib.core.validation import FloatArray, as_vector
+from fusevib.structure.fe.aircraft_model import (
+    FUSELAGE_DOFS,
+    AircraftModel,
+    vertical_force_loads,
+)
+
+#: Load points per wing in the thesis's Ch. 3.
+POINTS_PER_WING = 5
+
+
+class AircraftLoadCase(enum.Enum):
+    """The thesis's Ch. 3 load cases on the FE aircraft."""
+
+    STEP = "step"
+    SINE = "sine"
+    VALIDATION_STEP = "validation-step"
+    VALIDATION_SINE = "validation-sine"
+
+
+@dataclass(frozen=True)
+class CaseDefinition:
+    """Force per load point on each wing (N) and its time shape."""
+
+    right_n: float
+    left_n: float
+    sine_hz: float | None  # None: a step from t = 0
+    label: str
+
+    @property
+    def hold(self) -> Hold:
+        """Exact inter-sample rule: zero-order hold for a step, first-order for a sine."""
+        return Hold.ZOH if self.sine_hz is None else Hold.FOH
+
+
+CASES = {
+    AircraftLoadCase.STEP: CaseDefinition(-10.0, -20.0, None, "step -10 N / -20 N"),
+    AircraftLoadCase.SINE: CaseDefinition(10.0, 10.0, 10.0, "sine 10 N, 10 Hz"),
+    AircraftLoadCase.VALIDATION_STEP: CaseDefinition(
+        -6.0, -12.0, None, "validation step -6 N / -12 N"
+    ),
+    AircraftLoadCase.VALIDATION_SINE: CaseDefinition(
+        -6.0, -6.0, 10.0, "validation sine -6 N, 10 Hz"
+    ),
+}
+
+
+def load_nodes(model: AircraftModel) -> tuple[int, ...]:
+    """Wing node numbers of the five load points, evenly along the span, the tip last."""
+    n = model.config.wing.n_elements
+    if n < POINTS_PER_WING:
+        raise ValidationError(
+            f"wing.n_elements: expected at least {POINTS_PER_WING} for the thesis's load "
+            f"points, got {n}"
+        )
+    return tuple(round(k * n / POINTS_PER_WING) for k in range(1, POINTS_PER_WING + 1))
+
+
+def case_forces(case: AircraftLoadCase, time_s: FloatArray) -> FloatArray:
+    """Forces of ``case`` at times ``time_s``: shape (n_samples, 10), N, right wing first."""
+    t = as_vector(time_s, "time_s")
+    definition = CASES[case]
+    shape = (
+        np.ones_like(t)
+        if definition.sine_hz is None
+        else np.sin(2 * np.pi * definition.sine_hz * t)
+    )
+    forces = np.empty((t.size, 2 * POINTS_PER_WING))
+    forces[:, :POINTS_PER_WING] = definition.right_n * shape[:, None]
+    forces[:, POINTS_PER_WING:] = definition.left_n * shape[:, None]
+    return forces
+
+
+def _excited(modes: ModalResult, loads: FloatArray) -> ModalResult:
+    """The modes the loads can excite: a mode with no modal force never moves from rest."""
+    modal_force = np.linalg.norm(modes.mode_shapes.T @ loads, axis=1)
+    keep = modal_force > 1e-9 * modal_force.max()
+    return ModalResult(
+        dof_labels=modes.dof_labels,
+        natural_frequencies_rad_s=modes.natural_frequencies_rad_s[keep],
+        mode_shapes=modes.mode_shapes[:, keep],
+        damping_ratios=modes.damping_ratios[keep],
+        damped_frequencies_rad_s=modes.damped_frequencies_rad_s[keep],
+        classically_damped=modes.classically_damped,
+        modal_damping=modes.modal_damping[keep],
+    )
+
+
+def aircraft_state_space(
+    model: AircraftModel,
+    *,
+    n_modes: int = 40,
+    chordwise_offset_m: float | None = None,
+) -> StateSpaceModel:
+    """Continuous modal model from the ten wing point forces to the fuselage and the load points.
+
+    Parameters
+    ----------
+    model : AircraftModel
+        The assembled aircraft; its ``damping_ratio`` is applied to every mode.
+    n_modes : int, default 40
+        Lowest modes computed; of these, the modes the ten forces cannot excite (no modal
+        force: fore-aft, side and yaw motion under vertical forces on the symmetric aircraft,
+        in-plane wing bending) are left out, as they never move from rest.
+    chordwise_offset_m : float, optional
+        Distance of the load points ahead of the elastic axis (m); a quarter chord by default.
+
+    Returns
+    -------
+    StateSpaceModel
+        Inputs ``F_R<k>``, ``F_L<k>`` (N); outputs ``F.ux .. F.rz`` (m, rad) when the fuselage
+        moves, then ``R<k>.uz``, ``L<k>.uz`` (m).
+    """
+    structural = model.structural
+    if not 1 <= n_modes <= structural.n_dof:
+        raise ValidationError(f"n_modes: expected 1 to {structural.n_dof}, got {n_modes}")
+    nodes = load_nodes(model)
+    offset = 0.25 * model.config.wing.chord if chordwise_offset_m is None else chordwise_offset_m
+    loads, names = vertical_force_loads(model, nodes, offset)
+    modes = _excited(modal_analysis(structural, n_modes=n_modes), loads)
+    fuselage = [d for d in FUSELAGE_DOFS if d in structural.dof_labels]
+    wing = [f"{side}{k}.uz" for side in ("R", "L") for k in nodes]
+    return modal_state_space(
+        structural,
+        modes,
+        [],
+        [*fuselage, *wing],
+        damping_ratio=model.config.damping_ratio,
+        load_vectors=loads,
+        input_names=names,
+    )
