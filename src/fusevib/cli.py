@@ -31,7 +31,9 @@ from fusevib.sensing.reconstruction import Method as ReconstructionMethod
 
 if TYPE_CHECKING:
     from fusevib.core.signals import TimeSignals
+    from fusevib.core.statespace import StateSpaceModel
     from fusevib.presets import Preset
+    from fusevib.structure.fe.aircraft_model import AircraftModel
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
@@ -50,10 +52,12 @@ app = typer.Typer(
 
 
 class LoadCase(enum.StrEnum):
-    """Load cases of the presets."""
+    """Load cases of the presets (step, sine) and of the FE aircraft (all four)."""
 
     step = "step"
     sine = "sine"
+    validation_step = "validation-step"
+    validation_sine = "validation-sine"
 
 
 class SineReadingOption(enum.StrEnum):
@@ -93,6 +97,15 @@ class FrfMethod(enum.StrEnum):
     full = "full"
 
 
+AircraftArgument = Annotated[
+    Path | None,
+    typer.Argument(
+        help="Aircraft TOML (write one with 'fusevib init aircraft'): use its FE model "
+        "instead of --preset.",
+        show_default=False,
+    ),
+]
+ModesOption = Annotated[int, typer.Option("--n-modes", help="Modes of the FE aircraft to use.")]
 PresetOption = Annotated[
     str, typer.Option("--preset", help="Built-in model: thesis-3dof.", show_default=True)
 ]
@@ -127,22 +140,19 @@ def _console() -> Console:
 
 @app.command()
 def modal(
+    aircraft: AircraftArgument = None,
     preset: PresetOption = "thesis-3dof",
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     damping_ratio: DampingOption = 0.05,
-    aircraft: Annotated[
-        Path | None,
-        typer.Option("--aircraft", help="Aircraft TOML (fusevib init aircraft): FE model modes."),
-    ] = None,
-    n_modes: Annotated[
-        int, typer.Option("--n-modes", help="Modes of the FE aircraft to compute.")
-    ] = 12,
+    n_modes: ModesOption = 12,
 ) -> None:
     """Natural frequencies, damping ratios and mass-normalised mode shapes.
 
-    With --aircraft: the lowest modes of the finite-element aircraft, each described.
+    With an AIRCRAFT file: the lowest --n-modes modes of its finite-element model, each
+    described ("fuselage heave (z)", "wing 1st bending, symmetric", ...); its damping ratio
+    is the file's.
 
-    Example: fusevib modal --preset thesis-3dof --json
+    Example: fusevib modal --preset thesis-3dof --json; fusevib modal aircraft.toml --json
     """
     from fusevib.analysis.modal import characteristic_polynomial, modal_analysis
 
@@ -188,23 +198,38 @@ def modal(
     _console().print(table)
 
 
+def _read_aircraft_model(path: Path) -> AircraftModel:
+    from fusevib.structure.aircraft import read_aircraft
+    from fusevib.structure.fe.aircraft_model import build_aircraft
+
+    return build_aircraft(read_aircraft(path))
+
+
 def _aircraft_modes(path: Path, n_modes: int, as_json: bool) -> None:
     from fusevib.analysis.modal import modal_analysis
-    from fusevib.structure.aircraft import read_aircraft
-    from fusevib.structure.fe.aircraft_model import build_aircraft, describe_modes
+    from fusevib.structure.fe.aircraft_model import describe_modes
 
-    config = read_aircraft(path)
-    model = build_aircraft(config)
-    if not 1 <= n_modes < model.structural.n_dof:
-        raise FusevibError(f"--n-modes: expected 1 to {model.structural.n_dof - 1}, got {n_modes}")
-    result = modal_analysis(model.structural, n_modes=n_modes)
+    model = _read_aircraft_model(path)
+    config = model.config
+    structural = model.structural
+    if not 1 <= n_modes < structural.n_dof:
+        raise FusevibError(f"--n-modes: expected 1 to {structural.n_dof - 1}, got {n_modes}")
+    result = modal_analysis(structural, n_modes=n_modes)
     names = describe_modes(model, result.mode_shapes, result.natural_frequencies_hz)
+    zeta = np.where(result.natural_frequencies_rad_s > 0.0, config.damping_ratio, 0.0)
     payload = {
         "aircraft": path.name,
         "supports": config.supports.kind.value,
-        "n_dof": model.structural.n_dof,
+        "n_dof": structural.n_dof,
+        "dof_labels": list(structural.dof_labels),
+        "dof_units": list(structural.dof_units),
         "natural_frequencies_hz": result.natural_frequencies_hz.tolist(),
-        "descriptions": list(names),
+        "natural_frequencies_rad_s": result.natural_frequencies_rad_s.tolist(),
+        "damped_frequencies_hz": (result.natural_frequencies_hz * np.sqrt(1 - zeta**2)).tolist(),
+        "damping_ratios": zeta.tolist(),
+        "mode_descriptions": list(names),
+        "mode_shapes": result.mode_shapes.tolist(),
+        "mode_shape_normalisation": "mass (X^T M X = I), largest component positive",
     }
     if as_json:
         typer.echo(json.dumps(payload, indent=2))
@@ -218,47 +243,18 @@ def _aircraft_modes(path: Path, n_modes: int, as_json: bool) -> None:
     _console().print(table)
 
 
-@app.command()
-def simulate(
-    out: Annotated[
-        Path, typer.Option("--out", help="CSV file to write: time, then one column per DOF (m).")
-    ],
-    preset: PresetOption = "thesis-3dof",
-    load: Annotated[
-        LoadCase, typer.Option("--load", help="Load case of the preset.")
-    ] = LoadCase.step,
-    duration: Annotated[float, typer.Option("--duration", help="Simulated time (s).")] = 5.0,
-    dt: Annotated[float, typer.Option("--dt", help="Sample time (s).")] = 0.0005,
-    method: Annotated[
-        SimulationMethod,
-        typer.Option(
-            "--method",
-            help="'modal' = exact closed-form modal superposition; 'state-space' = exact "
-            "discretisation of the state space.",
-        ),
-    ] = SimulationMethod.modal,
-    hold: Annotated[
-        HoldOption,
-        typer.Option("--hold", help="State-space input hold; 'auto' = zoh for step, foh for sine."),
-    ] = HoldOption.auto,
-    damping_ratio: DampingOption = 0.05,
-    sine_reading: SineOption = SineReadingOption.equations,
-) -> None:
-    """Time response from rest to a preset's load case, written as CSV.
+def _aircraft_system(path: Path, n_modes: int) -> StateSpaceModel:
+    from fusevib.analysis.aircraft_response import aircraft_state_space
 
-    The CSV has a header row, a `time` column (s) starting at 0, then one column per DOF in
-    `dof_labels` order (displacement, m).
+    model = _read_aircraft_model(path)
+    if not 1 <= n_modes <= model.structural.n_dof:
+        raise FusevibError(f"--n-modes: expected 1 to {model.structural.n_dof}, got {n_modes}")
+    return aircraft_state_space(model, n_modes=n_modes)
 
-    Example: fusevib simulate --preset thesis-3dof --load step --duration 5 --dt 0.0005 --out step.csv
-    """
-    from fusevib.analysis.state_space import structural_state_space
-    from fusevib.analysis.superposition import closed_form_response
-    from fusevib.analysis.transient import Hold
-    from fusevib.analysis.transient import simulate as run_simulation
+
+def _time_grid(duration: float, dt: float) -> np.ndarray:
     from fusevib.core.validation import as_scalar
-    from fusevib.io import check_writable, write_signals_csv
 
-    target = check_writable(out, "--out")
     duration_s = as_scalar(duration, "--duration", positive=True, unit="s")
     step = as_scalar(dt, "--dt", positive=True, unit="s")
     if step > duration_s:
@@ -268,9 +264,101 @@ def simulate(
     n_samples = int(np.floor(duration_s / step + 1e-9)) + 1
     if n_samples > 50_000_000:
         raise FusevibError(f"--dt: {n_samples} samples is too many; choose a larger --dt")
+    return step * np.arange(n_samples)
+
+
+def _simulate_aircraft(
+    path: Path, load: LoadCase, forces: Path | None, time: np.ndarray, n_modes: int
+) -> TimeSignals:
+    """The FE aircraft's response to a thesis case or to forces read from a file."""
+    from fusevib.analysis.aircraft_response import CASES, AircraftLoadCase, case_forces
+    from fusevib.analysis.transient import Hold, simulate
+
+    system = _aircraft_system(path, n_modes)
+    if forces is None:
+        case = AircraftLoadCase(load.value)
+        u, hold, t = case_forces(case, time), CASES[case].hold, time
+    else:
+        data = _read_data(forces)
+        missing = [name for name in system.input_names if name not in data.names]
+        if missing:
+            raise FusevibError(
+                f"--forces: expected columns {', '.join(system.input_names)} (N); "
+                f"missing {', '.join(missing)} in {forces.name}"
+            )
+        u = data.values[:, [data.names.index(name) for name in system.input_names]]
+        hold, t = Hold.FOH, data.time - data.time[0]  # forces linear between samples
+    return simulate(system, u, dt=float(t[1] - t[0]), hold=hold).outputs
+
+
+@app.command()
+def simulate(
+    out: Annotated[
+        Path, typer.Option("--out", help="CSV file to write: time, then one column per output.")
+    ],
+    aircraft: AircraftArgument = None,
+    preset: PresetOption = "thesis-3dof",
+    load: Annotated[
+        LoadCase,
+        typer.Option(
+            "--load",
+            help="Load case: step or sine for a preset; also validation-step and "
+            "validation-sine for an AIRCRAFT (the thesis's Ch. 3 cases).",
+        ),
+    ] = LoadCase.step,
+    forces: Annotated[
+        Path | None,
+        typer.Option(
+            "--forces",
+            help="AIRCRAFT only: any force history instead of --load, a CSV/NetCDF/.mat file "
+            "with time (s) and columns F_R<k>, F_L<k> (N) at the ten load points.",
+        ),
+    ] = None,
+    duration: Annotated[float, typer.Option("--duration", help="Simulated time (s).")] = 5.0,
+    dt: Annotated[float, typer.Option("--dt", help="Sample time (s).")] = 0.0005,
+    method: Annotated[
+        SimulationMethod,
+        typer.Option(
+            "--method",
+            help="Preset only: 'modal' = exact closed-form modal superposition; 'state-space' = "
+            "exact discretisation of the state space.",
+        ),
+    ] = SimulationMethod.modal,
+    hold: Annotated[
+        HoldOption,
+        typer.Option("--hold", help="State-space input hold; 'auto' = zoh for step, foh for sine."),
+    ] = HoldOption.auto,
+    damping_ratio: DampingOption = 0.05,
+    sine_reading: SineOption = SineReadingOption.equations,
+    n_modes: ModesOption = 40,
+) -> None:
+    """Time response from rest to a load case, written as CSV.
+
+    Preset: a `time` column (s) starting at 0, then one column per DOF in `dof_labels` order
+    (displacement, m). AIRCRAFT: the modal model of its lowest --n-modes modes under the
+    thesis's five point forces per wing (at a quarter chord), exactly discretised; columns
+    F.ux .. F.rz (fuselage, m and rad; absent when it is fixed), then R<k>.uz, L<k>.uz (m) at
+    the load points.
+
+    Example: fusevib simulate --preset thesis-3dof --load step --duration 5 --dt 0.0005 --out step.csv
+    """
+    from fusevib.analysis.state_space import structural_state_space
+    from fusevib.analysis.superposition import closed_form_response
+    from fusevib.analysis.transient import Hold
+    from fusevib.analysis.transient import simulate as run_simulation
+    from fusevib.io import check_writable, write_signals_csv
+
+    target = check_writable(out, "--out")
+    if aircraft is not None:
+        time = _time_grid(duration, dt) if forces is None else np.zeros(0)
+        write_signals_csv(target, _simulate_aircraft(aircraft, load, forces, time, n_modes))
+        return
+    if forces is not None:
+        raise FusevibError("--forces: expected an AIRCRAFT file to apply them to")
+    time = _time_grid(duration, dt)
+    step = float(time[1] - time[0])
     chosen = _preset(preset, damping_ratio, sine_reading)
     case = chosen.load(load.value)
-    time = step * np.arange(n_samples)
     if method is SimulationMethod.modal:
         response = closed_form_response(chosen.model, case, time)
     else:
@@ -284,9 +372,17 @@ def simulate(
     write_signals_csv(target, response)
 
 
+class FrfInputs(enum.StrEnum):
+    """Inputs of the FE aircraft's FRF."""
+
+    wings = "wings"
+    points = "points"
+
+
 @app.command()
 def frf(
     out: Annotated[Path, typer.Option("--out", help="CSV file to write.")],
+    aircraft: AircraftArgument = None,
     preset: PresetOption = "thesis-3dof",
     fmin: Annotated[float, typer.Option("--fmin", help="Lowest frequency (Hz).")] = 0.0,
     fmax: Annotated[float, typer.Option("--fmax", help="Highest frequency (Hz).")] = 40.0,
@@ -298,18 +394,30 @@ def frf(
         ),
     ] = FrfQuantity.receptance,
     method: Annotated[
-        FrfMethod, typer.Option("--method", help="'modal' superposition or the 'full' matrices.")
+        FrfMethod,
+        typer.Option("--method", help="Preset only: 'modal' superposition or the 'full' matrices."),
     ] = FrfMethod.modal,
     damping_ratio: DampingOption = 0.05,
+    inputs: Annotated[
+        FrfInputs,
+        typer.Option(
+            "--inputs",
+            help="AIRCRAFT only: 'wings' = 1 N on each wing spread over its five load points "
+            "(F_right_wing, F_left_wing, the thesis's FRF); 'points' = each of the ten points.",
+        ),
+    ] = FrfInputs.wings,
+    n_modes: ModesOption = 40,
 ) -> None:
-    """Frequency response of every DOF to a unit force at each loaded DOF, written as CSV.
+    """Frequency response of every output to a unit force at each input, written as CSV.
 
     Columns: frequency_hz, then for each output o and input i: `o/i_mag` (e.g. m/N for
-    receptance) and `o/i_phase_deg` (degrees, in (-180, 180]). Inputs are named F_<dof>.
+    receptance) and `o/i_phase_deg` (degrees, in (-180, 180]). Preset inputs are named
+    F_<dof>. AIRCRAFT outputs are the fuselage's F.ux .. F.rz and the load points' uz, from
+    the modal model of its lowest --n-modes modes.
 
     Example: fusevib frf --preset thesis-3dof --fmin 0 --fmax 40 --n 401 --out frf.csv
     """
-    from fusevib.analysis.frequency import frf_full, frf_modal
+    from fusevib.analysis.frequency import frf_full, frf_modal, frf_state_space
     from fusevib.analysis.modal import modal_analysis
     from fusevib.analysis.state_space import ResponseQuantity
     from fusevib.core.validation import as_scalar
@@ -322,29 +430,52 @@ def frf(
         raise FusevibError(f"--fmax: expected a frequency above --fmin ({low} Hz), got {high} Hz")
     if not 2 <= n <= 1_000_000:
         raise FusevibError(f"--n: expected between 2 and 1000000 frequencies, got {n}")
-    chosen = _preset(preset, damping_ratio, SineReadingOption.equations)
     frequencies = np.linspace(low, high, n)
     kind = {
         FrfQuantity.receptance: ResponseQuantity.DISPLACEMENT,
         FrfQuantity.mobility: ResponseQuantity.VELOCITY,
         FrfQuantity.accelerance: ResponseQuantity.ACCELERATION,
     }[quantity]
-    if method is FrfMethod.modal:
-        response = frf_modal(
-            modal_analysis(chosen.model),
-            chosen.input_dofs,
-            frequencies,
-            quantity=kind,
-            dof_units=chosen.model.dof_units,
+    if aircraft is not None:
+        system = _aircraft_system(aircraft, n_modes)
+        response = frf_state_space(system, frequencies)
+        H = (
+            response.H
+            * (2j * np.pi * frequencies[:, None, None])
+            ** {
+                FrfQuantity.receptance: 0,
+                FrfQuantity.mobility: 1,
+                FrfQuantity.accelerance: 2,
+            }[quantity]
         )
+        input_names = list(system.input_names)
+        if inputs is FrfInputs.wings:
+            half = len(input_names) // 2
+            spread = np.zeros((len(input_names), 2))
+            spread[:half, 0] = spread[half:, 1] = 1.0 / half  # 1 N per wing
+            H, input_names = H @ spread, ["F_right_wing", "F_left_wing"]
+        output_names = list(system.output_names)
+        magnitude, phase = np.abs(H), np.degrees(np.angle(H))
     else:
-        response = frf_full(chosen.model, chosen.input_dofs, frequencies, quantity=kind)
+        chosen = _preset(preset, damping_ratio, SineReadingOption.equations)
+        if method is FrfMethod.modal:
+            result = frf_modal(
+                modal_analysis(chosen.model),
+                chosen.input_dofs,
+                frequencies,
+                quantity=kind,
+                dof_units=chosen.model.dof_units,
+            )
+        else:
+            result = frf_full(chosen.model, chosen.input_dofs, frequencies, quantity=kind)
+        output_names, input_names = list(result.output_names), list(result.input_names)
+        magnitude, phase = result.magnitude, result.phase_deg
     header = ["frequency_hz"]
-    columns = [response.frequencies_hz]
-    for i, output in enumerate(response.output_names):
-        for j, source in enumerate(response.input_names):
+    columns = [frequencies]
+    for i, output in enumerate(output_names):
+        for j, source in enumerate(input_names):
             header += [f"{output}/{source}_mag", f"{output}/{source}_phase_deg"]
-            columns += [response.magnitude[:, i, j], response.phase_deg[:, i, j]]
+            columns += [magnitude[:, i, j], phase[:, i, j]]
     write_columns_csv(target, header, np.column_stack(columns))
 
 

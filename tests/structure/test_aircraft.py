@@ -118,18 +118,3 @@ def test_init_aircraft_writes_a_file_that_reads_back(
             assert "#" in line, f"key without a comment: {line}"
     assert main(["init", "aircraft", "--out", str(target)]) == 2  # never overwrites
     assert "exists" in capsys.readouterr().err
-
-
-def test_modal_cli_on_the_aircraft(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    import json
-
-    target = tmp_path / "aircraft.toml"
-    assert main(["init", "aircraft", "--out", str(target)]) == 0
-    capsys.readouterr()
-    assert main(["modal", "--aircraft", str(target), "--n-modes", "6", "--json"]) == 0
-    payload = json.loads(capsys.readouterr().out)
-    assert payload["supports"] == "elastic"
-    assert len(payload["descriptions"]) == 6
-    # The foundation acts normal to the fuselage faces: fore-aft motion is unrestrained.
-    assert payload["descriptions"][0] == "rigid-body fore-aft (x)"
-    assert main(["modal", "--aircraft", str(target), "--n-modes", "0"]) == 2

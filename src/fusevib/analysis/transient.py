@@ -27,6 +27,7 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.recursion import propagate
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
@@ -98,15 +99,10 @@ class SimulationResult:
     states: FloatArray
 
 
-def _propagate(Phi: FloatArray, drive: FloatArray, x0: FloatArray) -> FloatArray:
-    """States of ``x[k+1] = Phi x[k] + drive[k]``, shape (len(drive) + 1, n)."""
-    states = np.empty((drive.shape[0] + 1, x0.shape[0]))
-    states[0] = x0
-    x = x0.copy()
-    PhiT = np.ascontiguousarray(Phi.T)
-    for k in range(drive.shape[0]):
-        x = x @ PhiT + drive[k]
-        states[k + 1] = x
+def _states(Phi: FloatArray, drive: FloatArray, x0: FloatArray) -> FloatArray:
+    """States of ``x[k+1] = Phi x[k] + drive[k]``, shape (len(drive) + 1, n), by the modal scan."""
+    forcing = np.vstack([drive, np.zeros((1, x0.shape[0]))])
+    states: FloatArray = propagate(Phi, forcing, x0)
     return states
 
 
@@ -159,14 +155,14 @@ def simulate(
             raise ValidationError(f"dt: {dt} s differs from the discrete model's dt = {model.dt} s")
         step = model.dt
         drive = u[:-1] @ model.B.T
-        states = _propagate(model.A, drive, x_init)
+        states = _states(model.A, drive, x_init)
     else:
         if dt is None:
             raise ValidationError("dt: expected the sample time (s) to simulate a continuous model")
         hm = hold_matrices(model.A, model.B, dt, hold)
         step = hm.dt
         drive = u[:-1] @ (hm.Gamma0 - hm.Gamma1).T + u[1:] @ hm.Gamma1.T
-        states = _propagate(hm.Phi, drive, x_init)
+        states = _states(hm.Phi, drive, x_init)
     y = states @ model.C.T + u @ model.D.T
     time = t0 + step * np.arange(u.shape[0], dtype=float)
     outputs = TimeSignals(time=time, values=y, names=model.output_names, units=model.output_units)

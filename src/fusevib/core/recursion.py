@@ -205,3 +205,38 @@ def linear_scan(
     local += np.einsum("ijk,bk->bij", powers[:BLOCK], starts)
     out: np.ndarray = local.reshape(blocks * BLOCK, n)[:n_samples]
     return out
+
+
+#: Above this eigenvector condition number the modal recursion is not trusted.
+MODAL_CONDITION_LIMIT = 1e8
+
+
+def propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+    """States of ``x[k+1] = A x[k] + forcing[k]`` for ``k = 0 .. N-1``.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        State matrix.
+    forcing : ndarray, shape (N, n)
+        Per-sample input to the states (``B u[k]`` or ``B u[k] + K y[k]``).
+    x0 : ndarray, shape (n,), optional
+        Initial state; zero by default.
+
+    Returns
+    -------
+    ndarray, shape (N, n)
+        ``x[0] = x0``, ``x[1]``, ..., ``x[N-1]``.
+    """
+    n = A.shape[0]
+    x0 = np.zeros(n) if x0 is None else x0
+    if n == 0:
+        return np.zeros((forcing.shape[0], 0))
+    eigenvalues, V = np.linalg.eig(A)
+    if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+        return linear_scan(A, forcing, x0)
+    modal_forcing = np.linalg.solve(V, forcing.T.astype(complex)).T
+    xi0 = np.linalg.solve(V, x0.astype(complex))
+    xi = first_order_scan(eigenvalues, modal_forcing, xi0)
+    states: np.ndarray = (xi @ V.T).real
+    return states

@@ -21,9 +21,8 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.core.recursion import filter_shared_parts
+from fusevib.core.recursion import MODAL_CONDITION_LIMIT, filter_shared_parts
 from fusevib.core.validation import FloatArray
-from fusevib.identification.simulation import MODAL_CONDITION_LIMIT
 
 
 @dataclass(frozen=True)

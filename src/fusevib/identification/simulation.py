@@ -4,8 +4,8 @@ The state recursion ``x[k+1] = A x[k] + g[k]`` is run in the modal coordinates o
 (``A = V diag(lambda) V^-1``), where it splits into ``n`` first-order recursions run by a
 blocked scan in matrix products (:mod:`fusevib.core.recursion`). This is tens of
 times faster than a Python loop over samples (``scipy.signal.dlsim``) and exact to rounding.
-A defective or nearly defective ``A`` (eigenvector matrix condition number above 1e8) falls
-back to the matrix-power scan :func:`fusevib.core.recursion.linear_scan`.
+A defective or nearly defective ``A`` falls back to the matrix-power scan
+(:func:`fusevib.core.recursion.propagate`).
 """
 
 from __future__ import annotations
@@ -13,43 +13,11 @@ from __future__ import annotations
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.recursion import first_order_scan, linear_scan
+from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 
-#: Above this eigenvector condition number the modal recursion is not trusted.
-MODAL_CONDITION_LIMIT = 1e8
-
-
-def propagate(A: FloatArray, forcing: FloatArray, x0: FloatArray | None = None) -> FloatArray:
-    """States of ``x[k+1] = A x[k] + forcing[k]`` for ``k = 0 .. N-1``.
-
-    Parameters
-    ----------
-    A : ndarray, shape (n, n)
-        State matrix.
-    forcing : ndarray, shape (N, n)
-        Per-sample input to the states (``B u[k]`` or ``B u[k] + K y[k]``).
-    x0 : ndarray, shape (n,), optional
-        Initial state; zero by default.
-
-    Returns
-    -------
-    ndarray, shape (N, n)
-        ``x[0] = x0``, ``x[1]``, ..., ``x[N-1]``.
-    """
-    n = A.shape[0]
-    x0 = np.zeros(n) if x0 is None else x0
-    if n == 0:
-        return np.zeros((forcing.shape[0], 0))
-    eigenvalues, V = np.linalg.eig(A)
-    if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
-        return linear_scan(A, forcing, x0)
-    modal_forcing = np.linalg.solve(V, forcing.T.astype(complex)).T
-    xi0 = np.linalg.solve(V, x0.astype(complex))
-    xi = first_order_scan(eigenvalues, modal_forcing, xi0)
-    states: FloatArray = (xi @ V.T).real
-    return states
+__all__ = ["io_arrays", "predict_model", "propagate", "simulate_model"]
 
 
 def io_arrays(

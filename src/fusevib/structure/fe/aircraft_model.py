@@ -166,6 +166,8 @@ _FUSELAGE_WORDS = {
     "rz": "yaw (rz)",
 }
 _WING_WORDS = {"uz": "bending", "ry": "torsion", "ux": "in-plane bending"}
+#: A wing mode whose rigid-body part carries more of its kinetic energy is named with it.
+COUPLED_SHARE = 0.2
 _ORDINALS = ("1st", "2nd", "3rd", "4th", "5th", "6th")
 
 
@@ -204,6 +206,9 @@ def describe_modes(
     is a wing mode, named by the dominant DOF of the elastic part (``uz`` bending, ``ry``
     torsion, ``ux`` in-plane bending), its symmetry (a mirror-symmetric mode has equal ``uz``,
     ``ux`` and ``ry`` on both wings) and its order (one plus the sign changes along the span).
+    A wing mode whose rigid part carries over ``COUPLED_SHARE`` of the kinetic energy adds the
+    fuselage motion it is coupled with, and whether the wings flex with it or against it
+    ("wing 1st bending, symmetric, against fuselage heave (z)").
     """
     labels = model.structural.dof_labels
     M = model.structural.M
@@ -245,7 +250,17 @@ def describe_modes(
         significant = field[np.abs(field) > 0.05 * np.max(np.abs(field))]
         order = 1 + int(np.sum(np.diff(np.sign(significant)) != 0))
         ordinal = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
-        phrases.append(f"wing {ordinal} {_WING_WORDS[wing_dof]}, {symmetry}")
+        phrase = f"wing {ordinal} {_WING_WORDS[wing_dof]}, {symmetry}"
+        if R.shape[1]:
+            moved = R @ fus
+            rigid_share = float(moved @ (M @ moved)) / total
+            if rigid_share > COUPLED_SHARE:
+                # Coupled with a fuselage motion: say which, and whether the wings flex with it
+                # (the elastic and rigid parts' mass-weighted product positive) or against it.
+                dominant = DOF_NAMES[int(np.argmax(fus**2 * np.diag(rigid_mass)))]
+                sense = "with" if float(elastic @ (M @ moved)) >= 0.0 else "against"
+                phrase += f", {sense} fuselage {_FUSELAGE_WORDS[dominant]}"
+        phrases.append(phrase)
     return tuple(phrases)
 
 
