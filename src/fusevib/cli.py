@@ -288,7 +288,7 @@ def _simulate_aircraft(
             )
         u = data.values[:, [data.names.index(name) for name in system.input_names]]
         hold, t = Hold.FOH, data.time - data.time[0]  # forces linear between samples
-    return simulate(system, u, dt=float(t[1] - t[0]), hold=hold).outputs
+    return simulate(system, u, dt=float(t[1] - t[0]), hold=hold, states=False).outputs
 
 
 @app.command()

@@ -68,3 +68,25 @@ def test_errors(system):
         simulate(discrete, np.zeros((3, 2)), dt=0.02)
     with pytest.raises(ValidationError, match="expected a continuous-time model"):
         discretize(discrete, 0.01)
+
+
+def test_outputs_only_equal_the_full_simulation() -> None:
+    """simulate(states=False) reads the outputs from the modal coordinates: same numbers."""
+    import numpy as np
+
+    from fusevib.analysis.transient import Hold, simulate
+    from fusevib.core.statespace import StateSpaceModel
+
+    rng = np.random.default_rng(5)
+    # Two damped modes and a free rigid-body mode (defective: double pole at 0).
+    omega, zeta = np.array([3.0, 11.0, 0.0]), 0.05
+    n = omega.size
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2 * zeta * omega)]])
+    B = np.vstack([np.zeros((n, 2)), rng.standard_normal((n, 2))])
+    model = StateSpaceModel(A, B, rng.standard_normal((2, 2 * n)), np.zeros((2, 2)))
+    u = rng.standard_normal((3000, 2))
+    for hold in (Hold.ZOH, Hold.FOH):
+        full = simulate(model, u, dt=1e-2, hold=hold)
+        fast = simulate(model, u, dt=1e-2, hold=hold, states=False)
+        assert fast.states is None
+        assert np.allclose(fast.outputs.values, full.outputs.values, rtol=1e-10, atol=1e-12)

@@ -27,7 +27,7 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.recursion import propagate
+from fusevib.core.recursion import propagate, propagate_outputs
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
@@ -91,19 +91,13 @@ class SimulationResult:
     ----------
     outputs : TimeSignals
         ``y``, shape (n_samples, n_outputs), named after the model's outputs.
-    states : ndarray, shape (n_samples, n_states)
-        The (physical) state ``x`` at every sample.
+    states : ndarray, shape (n_samples, n_states), or None
+        The (physical) state ``x`` at every sample; None when not asked for
+        (``simulate(..., states=False)``).
     """
 
     outputs: TimeSignals
-    states: FloatArray
-
-
-def _states(Phi: FloatArray, drive: FloatArray, x0: FloatArray) -> FloatArray:
-    """States of ``x[k+1] = Phi x[k] + drive[k]``, shape (len(drive) + 1, n), by the modal scan."""
-    forcing = np.vstack([drive, np.zeros((1, x0.shape[0]))])
-    states: FloatArray = propagate(Phi, forcing, x0)
-    return states
+    states: FloatArray | None
 
 
 def simulate(
@@ -113,6 +107,7 @@ def simulate(
     dt: float | None = None,
     hold: Hold = Hold.ZOH,
     x0: ArrayInput | None = None,
+    states: bool = True,
 ) -> SimulationResult:
     """Simulate ``model`` for the sampled ``inputs``.
 
@@ -130,6 +125,10 @@ def simulate(
         Inter-sample input behaviour for a continuous model.
     x0 : array_like, shape (n_states,), optional
         Initial state (rest by default).
+    states : bool, default True
+        Also return the state history. Without it the outputs are read straight from the
+        modal coordinates (:func:`fusevib.core.recursion.propagate_outputs`), several times
+        faster for a model with many states and few outputs.
 
     Returns
     -------
@@ -149,21 +148,27 @@ def simulate(
     if u.shape[0] < 1:
         raise ValidationError("inputs: expected at least one sample, got none")
     x_init = np.zeros(model.n_states) if x0 is None else as_vector(x0, "x0", length=model.n_states)
+    # x[k+1] = Phi x[k] + G [u[k]; u[k+1]] (the second block is zero for a discrete model / ZOH).
     if model.is_discrete:
         assert model.dt is not None
         if dt is not None and not np.isclose(dt, model.dt, rtol=1e-9):
             raise ValidationError(f"dt: {dt} s differs from the discrete model's dt = {model.dt} s")
-        step = model.dt
-        drive = u[:-1] @ model.B.T
-        states = _states(model.A, drive, x_init)
+        step, Phi = model.dt, model.A
+        G = np.hstack([model.B, np.zeros_like(model.B)])
     else:
         if dt is None:
             raise ValidationError("dt: expected the sample time (s) to simulate a continuous model")
         hm = hold_matrices(model.A, model.B, dt, hold)
-        step = hm.dt
-        drive = u[:-1] @ (hm.Gamma0 - hm.Gamma1).T + u[1:] @ hm.Gamma1.T
-        states = _states(hm.Phi, drive, x_init)
-    y = states @ model.C.T + u @ model.D.T
+        step, Phi = hm.dt, hm.Phi
+        G = np.hstack([hm.Gamma0 - hm.Gamma1, hm.Gamma1])
+    # Pairs (u[k], u[k+1]); the last row only feeds a state after the record, never read.
+    pairs = np.hstack([u, np.vstack([u[1:], u[-1:]])])
+    x: FloatArray | None = None
+    if states:
+        x = propagate(Phi, pairs @ G.T, x_init)
+        y = x @ model.C.T + u @ model.D.T
+    else:
+        y = propagate_outputs(Phi, pairs, G, model.C, x_init) + u @ model.D.T
     time = t0 + step * np.arange(u.shape[0], dtype=float)
     outputs = TimeSignals(time=time, values=y, names=model.output_names, units=model.output_units)
-    return SimulationResult(outputs=outputs, states=states)
+    return SimulationResult(outputs=outputs, states=x)

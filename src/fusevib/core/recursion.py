@@ -211,8 +211,56 @@ def linear_scan(
 MODAL_CONDITION_LIMIT = 1e8
 
 
+def _modal_propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray) -> np.ndarray | None:
+    """The modal scan, or None when ``A``'s eigenvectors are too ill-conditioned to trust."""
+    eigenvalues, V = np.linalg.eig(A)
+    if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+        return None
+    W = np.linalg.inv(V).T  # modal coordinates xi = x @ W
+    # A real forcing: two real products instead of promoting the (N, n) forcing to complex.
+    modal_forcing = (
+        forcing @ W if np.iscomplexobj(forcing) else forcing @ W.real + 1j * (forcing @ W.imag)
+    )
+    xi = first_order_scan(eigenvalues, modal_forcing, x0 @ W)
+    states: np.ndarray = xi.real @ V.T.real - xi.imag @ V.T.imag
+    return states
+
+
+def _conditioned(A: np.ndarray) -> bool:
+    V = np.linalg.eig(A)[1]
+    return bool(np.linalg.cond(V) <= MODAL_CONDITION_LIMIT)
+
+
+def _split_defective(A: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
+    """States safe for the modal scan (one index array) and the defective groups, of a defective ``A``.
+
+    The groups are the sets of states ``A`` does not couple (in a modal model: one per mode).
+    A group whose own eigenvectors are ill-conditioned is defective; the others are scanned
+    together unless that brings back the ill-conditioning (shared repeated poles), in which
+    case every group is treated on its own.
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    n_groups, labels = connected_components(np.abs(A) + np.abs(A.T) > 0.0, directed=False)
+    groups = [np.flatnonzero(labels == g) for g in range(n_groups)]
+    if n_groups == 1:
+        return np.zeros(0, dtype=int), groups
+    regular = [g for g in groups if _conditioned(A[np.ix_(g, g)])]
+    defective = [g for g in groups if not _conditioned(A[np.ix_(g, g)])]
+    index = np.concatenate(regular) if regular else np.zeros(0, dtype=int)
+    if index.size and not _conditioned(A[np.ix_(index, index)]):
+        return np.zeros(0, dtype=int), groups
+    return index, defective
+
+
 def propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
     """States of ``x[k+1] = A x[k] + forcing[k]`` for ``k = 0 .. N-1``.
+
+    By the modal scan (:func:`first_order_scan` on the eigenvalues of ``A``). When ``A`` is
+    defective or nearly so (eigenvector condition number above ``MODAL_CONDITION_LIMIT``: a
+    rigid-body mode's double pole at 1, repeated filter poles), the groups of states ``A``
+    does not couple are taken apart; the well-conditioned groups still go through the modal
+    scan together, and only the defective ones through the matrix-power :func:`linear_scan`.
 
     Parameters
     ----------
@@ -232,11 +280,88 @@ def propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray | None = None) 
     x0 = np.zeros(n) if x0 is None else x0
     if n == 0:
         return np.zeros((forcing.shape[0], 0))
+    states = _modal_propagate(A, forcing, x0)
+    if states is not None:
+        return states
+    regular, defective = _split_defective(A)
+    out = np.empty((forcing.shape[0], n))
+    for group in defective:
+        out[:, group] = linear_scan(A[np.ix_(group, group)], forcing[:, group], x0[group])
+    if regular.size:
+        part = _modal_propagate(A[np.ix_(regular, regular)], forcing[:, regular], x0[regular])
+        assert part is not None  # _split_defective checked it
+        out[:, regular] = part
+    return out
+
+
+def _modal_outputs(
+    A: np.ndarray, inputs: np.ndarray, G: np.ndarray, C: np.ndarray, x0: np.ndarray
+) -> np.ndarray | None:
+    """``C x`` by the modal scan over one pole of each conjugate pair; None if ill-conditioned."""
     eigenvalues, V = np.linalg.eig(A)
     if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
-        return linear_scan(A, forcing, x0)
-    modal_forcing = np.linalg.solve(V, forcing.T.astype(complex)).T
-    xi0 = np.linalg.solve(V, x0.astype(complex))
-    xi = first_order_scan(eigenvalues, modal_forcing, xi0)
-    states: np.ndarray = (xi @ V.T).real
-    return states
+        return None
+    W = np.linalg.inv(V)  # xi = W x
+    # A, G, C, x0 are real: the modal coordinates of a conjugate pair are conjugate, so one of
+    # them is scanned and counted twice (its real part), a real pole once.
+    kept = eigenvalues.imag >= 0.0
+    weight = np.where(eigenvalues.imag > 0.0, 2.0, 1.0)[kept]
+    modal_inputs = (W @ G)[kept]  # (n_kept, m)
+    modal_outputs = (C @ V)[:, kept] * weight  # (p, n_kept)
+    forcing = inputs @ modal_inputs.T.real + 1j * (inputs @ modal_inputs.T.imag)
+    xi = first_order_scan(eigenvalues[kept], forcing, (W @ x0)[kept])
+    outputs: np.ndarray = xi.real @ modal_outputs.T.real - xi.imag @ modal_outputs.T.imag
+    return outputs
+
+
+def propagate_outputs(
+    A: np.ndarray,
+    inputs: np.ndarray,
+    G: np.ndarray,
+    C: np.ndarray,
+    x0: np.ndarray | None = None,
+) -> np.ndarray:
+    """``C x[k]`` for ``x[k+1] = A x[k] + G inputs[k]``, without forming the states.
+
+    For a real system with few outputs and inputs this is several times cheaper than
+    :func:`propagate` followed by ``@ C.T``: the inputs enter the modal coordinates directly,
+    only one pole of each conjugate pair is scanned, and the outputs are read from the modal
+    coordinates. A defective ``A`` is split as in :func:`propagate`.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Real state matrix.
+    inputs : ndarray, shape (N, m)
+        Real inputs; ``G inputs[k]`` drives the states.
+    G : ndarray, shape (n, m)
+        Real input matrix.
+    C : ndarray, shape (p, n)
+        Real output matrix.
+    x0 : ndarray, shape (n,), optional
+        Initial state; zero by default.
+
+    Returns
+    -------
+    ndarray, shape (N, p)
+        ``C x[0]``, ..., ``C x[N-1]``.
+    """
+    n = A.shape[0]
+    x0 = np.zeros(n) if x0 is None else x0
+    if n == 0:
+        return np.zeros((inputs.shape[0], C.shape[0]))
+    outputs = _modal_outputs(A, inputs, G, C, x0)
+    if outputs is not None:
+        return outputs
+    regular, defective = _split_defective(A)
+    outputs = np.zeros((inputs.shape[0], C.shape[0]))
+    for group in defective:
+        states = linear_scan(A[np.ix_(group, group)], inputs @ G[group].T, x0[group])
+        outputs += states @ C[:, group].T
+    if regular.size:
+        part = _modal_outputs(
+            A[np.ix_(regular, regular)], inputs, G[regular], C[:, regular], x0[regular]
+        )
+        assert part is not None  # _split_defective checked it
+        outputs += part
+    return outputs
