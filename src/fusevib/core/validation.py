@@ -201,7 +201,11 @@ def as_labels(value: Iterable[Any], name: str, *, length: int | None = None) -> 
             raise ValidationError(f"{name}: expected non-empty strings, got {label!r}")
     if length is not None and len(labels) != length:
         raise DimensionError(f"{name}: expected {length} names, got {len(labels)}")
-    duplicates = sorted({label for label in labels if labels.count(label) > 1})
+    seen: set[str] = set()
+    repeated: set[str] = set()
+    for label in labels:
+        (repeated if label in seen else seen).add(label)
+    duplicates = sorted(repeated)
     if duplicates:
         raise ValidationError(f"{name}: names must be unique, repeated: {', '.join(duplicates)}")
     return labels

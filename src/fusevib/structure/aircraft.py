@@ -81,6 +81,23 @@ class SectionProperties:
         )
 
 
+class WingStructure(enum.Enum):
+    """How the wings are modelled."""
+
+    BEAM = "beam"  # Timoshenko beam stick model along the elastic axis
+    PLATE = "plate"  # Quad4 shell (first-order shear) plate: surface strain over the chord
+
+
+@dataclass(frozen=True)
+class SolidSection:
+    """A solid wing plate of uniform thickness (m) and isotropic material (Pa, -, kg/m^3)."""
+
+    thickness: float
+    E: float
+    nu: float
+    rho: float
+
+
 @dataclass(frozen=True)
 class WingConfig:
     """One wing (the other is its mirror image).
@@ -92,14 +109,24 @@ class WingConfig:
     chord : float
         m.
     n_elements : int
-        Beam elements per wing (nodes at every sensor-patch boundary when equal to the patches).
+        Elements along the span (nodes at every sensor-patch boundary when equal to the patches).
     section : SectionProperties
+        Beam section properties (for a solid section, those of the chord x thickness rectangle).
+    solid : SolidSection or None
+        The thickness and material when the section is solid (required by plate wings).
+    structure : WingStructure
+        Beam stick model (default) or Quad4 plate.
+    chordwise_elements : int
+        Plate elements across the chord (plate wings only; at least 4).
     """
 
     semi_span: float
     chord: float
     n_elements: int
     section: SectionProperties
+    solid: SolidSection | None = None
+    structure: WingStructure = WingStructure.BEAM
+    chordwise_elements: int = 4
 
 
 @dataclass(frozen=True)
@@ -189,7 +216,9 @@ DEFAULT_TOML = """\
 [wing]
 semi_span = 1.651          # m: elastic length of one wing, from its root at the fuselage side to its tip
 chord = 0.65               # m: wing chord (thesis Table 5)
-n_elements = 30            # beam elements per wing (one per sensor patch: 30 in thesis Ch. 5)
+n_elements = 30            # elements along each wing's span (one per sensor patch: 30 in thesis Ch. 5)
+structure = "beam"         # "beam" (Timoshenko stick model) or "plate" (Quad4 shell; needs a solid section)
+chordwise_elements = 4     # plate elements across the chord (plate wings only; at least 4)
 
 [wing.section]
 # Either a solid section (thickness and material) or explicit properties
@@ -220,12 +249,12 @@ modal_ratio = 0.05         # -: modal damping ratio of every mode (thesis: 5 %)
 # [[point_mass]]
 # name = "battery"         # label
 # mass = 1.5               # kg
-# position = [0.3, 0.0, -0.05]   # m: x forward, y right, z down, from the fuselage centre
+# position = [0.3, 0.0, -0.05]   # m: x forward, y right, z up, from the fuselage centre
 """
 
 _SCHEMA: dict[str, tuple[str, ...]] = {
     "": ("wing", "fuselage", "supports", "damping", "point_mass"),
-    "wing": ("semi_span", "chord", "n_elements", "section"),
+    "wing": ("semi_span", "chord", "n_elements", "structure", "chordwise_elements", "section"),
     "wing.section": (
         "thickness",
         "material",
@@ -335,6 +364,22 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
         raise ValidationError(
             f"{locate.where('wing.n_elements')}: expected a positive integer, got {n_raw!r}"
         )
+    structure_raw = wing.get("structure", d_wing["structure"])
+    try:
+        structure = WingStructure(structure_raw)
+    except ValueError:
+        raise ValidationError(
+            f'{locate.where("wing.structure")}: expected "beam" or "plate", got {structure_raw!r}'
+        ) from None
+    across = wing.get("chordwise_elements", d_wing["chordwise_elements"])
+    if isinstance(across, bool) or not isinstance(across, int) or across < 4:
+        # pyfe3d's Quad4 has an hourglass mode that makes strips one element wide far too
+        # flexible in torsion; four across the chord is the floor.
+        raise ValidationError(
+            f"{locate.where('wing.chordwise_elements')}: expected an integer >= 4 (narrower "
+            f"plate strips are too flexible in torsion), got {across!r}"
+        )
+    solid_section: SolidSection | None = None
     explicit = [k for k in _EXPLICIT if k in section_given]
     solid = [k for k in ("thickness", "material") if k in section_given]
     if explicit and solid:
@@ -379,12 +424,17 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
             raise ValidationError(
                 f"{locate.where('wing.section.material.nu')}: expected 0 <= nu < 0.5, got {nu}"
             )
-        section = SectionProperties.solid(
-            chord,
-            thickness,
-            _number(material["E"], locate.where("wing.section.material.E"), "Pa"),
-            nu,
-            _number(material["rho"], locate.where("wing.section.material.rho"), "kg/m^3"),
+        solid_section = SolidSection(
+            thickness=thickness,
+            E=_number(material["E"], locate.where("wing.section.material.E"), "Pa"),
+            nu=nu,
+            rho=_number(material["rho"], locate.where("wing.section.material.rho"), "kg/m^3"),
+        )
+        section = SectionProperties.solid(chord, thickness, solid_section.E, nu, solid_section.rho)
+    if structure is WingStructure.PLATE and solid_section is None:
+        raise ValidationError(
+            f"{locate.where('wing.structure')}: a plate wing needs a solid section "
+            "(wing.section thickness and material), not explicit beam properties"
         )
     fus = table("fuselage")
     _check_keys(fus, "fuselage", locate)
@@ -452,7 +502,15 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
             )
         )
     return AircraftConfig(
-        wing=WingConfig(semi_span=semi_span, chord=chord, n_elements=n_raw, section=section),
+        wing=WingConfig(
+            semi_span=semi_span,
+            chord=chord,
+            n_elements=n_raw,
+            section=section,
+            solid=solid_section,
+            structure=structure,
+            chordwise_elements=across,
+        ),
         fuselage=fuselage,
         supports=supports,
         damping_ratio=ratio,

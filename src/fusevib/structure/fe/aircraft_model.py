@@ -31,14 +31,15 @@ import numpy as np
 import scipy.sparse as sp
 
 from fusevib.core.structural import StructuralModel
-from fusevib.structure.aircraft import AircraftConfig, SupportKind
+from fusevib.structure.aircraft import AircraftConfig, SupportKind, WingStructure
 from fusevib.structure.fe.beams import DOF, beam_mesh
+from fusevib.structure.fe.plates import plate_mesh
 
 DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
 FUSELAGE_DOFS = tuple(f"F.{d}" for d in DOF_NAMES)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class AircraftModel:
     """Assembled aircraft.
 
@@ -48,16 +49,37 @@ class AircraftModel:
         Sparse ``M``, ``K`` (and zero ``C``: damping is modal, applied in the modal model).
     config : AircraftConfig
     wing_stations_m : ndarray, shape (n_elements + 1,)
-        Distance of each wing node from the root (m), root first (the root follows the fuselage).
+        Distance of each spanwise node station from the root (m), root first (the root follows
+        the fuselage).
+    node_positions : dict of str to ndarray, shape (3,)
+        Position (m) of every wing node by name (``R3``, or ``R3c2`` on a plate wing: span
+        station 3, chord station 2 from the leading edge).
+    span_lines : dict of str to tuple of str
+        For ``"R"`` and ``"L"``: the node names along the elastic axis (the mid-chord line of a
+        plate), root excluded, root to tip.
     """
 
     structural: StructuralModel
     config: AircraftConfig
     wing_stations_m: np.ndarray
+    node_positions: dict[str, np.ndarray]
+    span_lines: dict[str, tuple[str, ...]]
 
     def wing_dof(self, side: str, node: int, dof: str) -> str:
-        """Label of ``dof`` at wing node ``node`` (1 = first node outboard of the root)."""
-        return f"{side}{node}.{dof}"
+        """Label of ``dof`` at span node ``node`` (1 = first node outboard of the root)."""
+        return f"{self.span_lines[side][node - 1]}.{dof}"
+
+
+@dataclass(frozen=True)
+class _WingMesh:
+    """One wing's matrices, which of its nodes are the root, and names for the others."""
+
+    K: sp.csr_array
+    M: sp.csr_array
+    coordinates: np.ndarray
+    root_nodes: np.ndarray
+    names: dict[int, str]  # node index -> name, every non-root node
+    span_line: tuple[str, ...]
 
 
 def _skew(r: np.ndarray) -> np.ndarray:
@@ -71,42 +93,62 @@ def _rigid_link(r: np.ndarray) -> np.ndarray:
     return link
 
 
+def _wing_mesh(config: AircraftConfig, side: str) -> _WingMesh:
+    wing = config.wing
+    sign = 1.0 if side == "R" else -1.0
+    root_y = sign * 0.5 * config.fuselage.width
+    tip_y = sign * (0.5 * config.fuselage.width + wing.semi_span)
+    n = wing.n_elements
+    if wing.structure is WingStructure.PLATE:
+        assert wing.solid is not None  # parse_aircraft requires it
+        plate = plate_mesh(root_y, tip_y, wing.chord, n, wing.chordwise_elements, wing.solid)
+        names = {
+            int(plate.grid[k, j]): f"{side}{k}c{j}"
+            for k in range(1, n + 1)
+            for j in range(plate.grid.shape[1])
+        }
+        mid = wing.chordwise_elements // 2  # the node line nearest the mid-chord
+        line = tuple(f"{side}{k}c{mid}" for k in range(1, n + 1))
+        return _WingMesh(plate.K, plate.M, plate.coordinates, plate.grid[0], names, line)
+    beam = beam_mesh(
+        [0.0, root_y, 0.0], [0.0, tip_y, 0.0], n, wing.section, flap_axis=[0.0, 0.0, 1.0]
+    )
+    names = {k: f"{side}{k}" for k in range(1, n + 1)}
+    line = tuple(names.values())
+    return _WingMesh(beam.K, beam.M, beam.coordinates, np.array([0]), names, line)
+
+
 def build_aircraft(config: AircraftConfig) -> AircraftModel:
     """Assemble the aircraft of ``config`` (see the module docstring)."""
-    wing, fus = config.wing, config.fuselage
-    n_el = wing.n_elements
-    half = 0.5 * fus.width
-    meshes = {
-        "R": beam_mesh(
-            [0.0, half, 0.0],
-            [0.0, half + wing.semi_span, 0.0],
-            n_el,
-            wing.section,
-            flap_axis=[0.0, 0.0, 1.0],
-        ),
-        "L": beam_mesh(
-            [0.0, -half, 0.0],
-            [0.0, -half - wing.semi_span, 0.0],
-            n_el,
-            wing.section,
-            flap_axis=[0.0, 0.0, 1.0],
-        ),
-    }
-    n_wing_free = DOF * n_el  # wing DOFs outboard of the root
-    n_reduced = DOF + 2 * n_wing_free
-    n_full = 2 * DOF * (n_el + 1)
-    # T: full wing DOFs (R nodes 0..n, then L nodes 0..n) from reduced DOFs (F, R1..Rn, L1..Ln).
-    T = sp.lil_matrix((n_full, n_reduced))
-    for w, side in enumerate(("R", "L")):
-        base_full = w * DOF * (n_el + 1)
-        root = meshes[side].coordinates[0]
-        T[base_full : base_full + DOF, :DOF] = _rigid_link(root)
-        for k in range(1, n_el + 1):
-            for d in range(DOF):
-                T[base_full + DOF * k + d, DOF + w * n_wing_free + DOF * (k - 1) + d] = 1.0
-    T_csr = sp.csr_array(T)
-    K_full = sp.block_diag([meshes["R"].K, meshes["L"].K], format="csr")
-    M_full = sp.block_diag([meshes["R"].M, meshes["L"].M], format="csr")
+    fus = config.fuselage
+    meshes = [_wing_mesh(config, side) for side in ("R", "L")]
+    # T: every wing DOF (right wing's nodes, then the left's) from the reduced DOFs
+    # (F, then each wing's non-root nodes in name order). Root nodes follow the fuselage.
+    rows: list[int] = []
+    cols: list[int] = []
+    vals: list[float] = []
+    labels = list(FUSELAGE_DOFS)
+    positions: dict[str, np.ndarray] = {}
+    base_full = 0
+    for mesh in meshes:
+        for node in mesh.root_nodes:
+            link = _rigid_link(mesh.coordinates[node])
+            r, c = np.nonzero(link)
+            rows += (base_full + DOF * int(node) + r).tolist()
+            cols += c.tolist()
+            vals += link[r, c].tolist()
+        for node, name in mesh.names.items():
+            start = len(labels)
+            rows += [base_full + DOF * node + d for d in range(DOF)]
+            cols += [start + d for d in range(DOF)]
+            vals += [1.0] * DOF
+            labels += [f"{name}.{d}" for d in DOF_NAMES]
+            positions[name] = mesh.coordinates[node]
+        base_full += mesh.K.shape[0]
+    n_reduced = len(labels)
+    T = sp.csr_array(sp.coo_array((vals, (rows, cols)), shape=(base_full, n_reduced)))
+    K_full = sp.block_diag([m.K for m in meshes], format="csr")
+    M_full = sp.block_diag([m.M for m in meshes], format="csr")
     K_dense_rigid = np.zeros((DOF, DOF))
     # Fuselage rigid body and point masses at the fuselage node.
     rigid = np.zeros((6, 6))
@@ -115,9 +157,6 @@ def build_aircraft(config: AircraftConfig) -> AircraftModel:
     for point in config.point_masses:
         link = _rigid_link(np.asarray(point.position))
         rigid += link[:3].T @ (point.mass * np.eye(3)) @ link[:3]
-    labels = list(FUSELAGE_DOFS)
-    for side in ("R", "L"):
-        labels += [f"{side}{k}.{d}" for k in range(1, n_el + 1) for d in DOF_NAMES]
     keep = np.ones(n_reduced, dtype=bool)
     supports = config.supports
     if supports.kind is SupportKind.ELASTIC:
@@ -137,8 +176,8 @@ def build_aircraft(config: AircraftConfig) -> AircraftModel:
     rest = sp.csr_array((n_reduced - DOF, n_reduced - DOF))
     corner_k = sp.csr_array(sp.block_diag([K_dense_rigid, rest]))  # supports at the fuselage node
     corner_m = sp.csr_array(sp.block_diag([rigid, rest]))  # fuselage and point masses
-    K_csr = sp.csr_array(T_csr.T @ K_full @ T_csr) + corner_k
-    M_csr = sp.csr_array(T_csr.T @ M_full @ T_csr) + corner_m
+    K_csr = sp.csr_array(T.T @ K_full @ T) + corner_k
+    M_csr = sp.csr_array(T.T @ M_full @ T) + corner_m
     K_csr = sp.csr_array(0.5 * (K_csr + K_csr.T))
     M_csr = sp.csr_array(0.5 * (M_csr + M_csr.T))
     index = np.flatnonzero(keep)
@@ -153,8 +192,14 @@ def build_aircraft(config: AircraftConfig) -> AircraftModel:
         dof_labels=tuple(kept),
         dof_units=tuple(units),
     )
-    stations = np.linspace(0.0, wing.semi_span, n_el + 1)
-    return AircraftModel(structural=model, config=config, wing_stations_m=stations)
+    stations = np.linspace(0.0, config.wing.semi_span, config.wing.n_elements + 1)
+    return AircraftModel(
+        structural=model,
+        config=config,
+        wing_stations_m=stations,
+        node_positions=positions,
+        span_lines={"R": meshes[0].span_line, "L": meshes[1].span_line},
+    )
 
 
 _FUSELAGE_WORDS = {
@@ -180,19 +225,64 @@ def rigid_body_modes(model: AircraftModel) -> np.ndarray:
     labels = model.structural.dof_labels
     if labels[0] != FUSELAGE_DOFS[0]:
         return np.zeros((len(labels), 0))
-    half = 0.5 * model.config.fuselage.width
     R = np.zeros((len(labels), DOF))
     for i, label in enumerate(labels):
         where, dof = label.split(".")
         d = DOF_NAMES.index(dof)
         if where == "F":
             R[i, d] = 1.0
-            continue
-        k = int(where[1:])
-        y = half + model.wing_stations_m[k]
-        position = np.array([0.0, y if where[0] == "R" else -y, 0.0])
-        R[i] = _rigid_link(position)[d]
+        else:
+            R[i] = _rigid_link(model.node_positions[where])[d]
     return R
+
+
+def _wing_fields(
+    model: AircraftModel, elastic: np.ndarray, index: dict[str, int]
+) -> tuple[dict[str, float], dict[str, dict[str, np.ndarray]]]:
+    """Kinetic-energy share and spanwise field of bending (uz), torsion (ry), in-plane bending (ux).
+
+    A beam wing reads them at its nodes. On a plate wing each span station's chord line is
+    split into its mean deflection (bending), the rotation of its least-squares line across
+    the chord (torsion, ``ry = -dw/dx``) and what is left (chordwise bending, counted as
+    bending), weighted by the nodes' translational masses.
+    """
+    M = model.structural.M
+    energy = {"uz": 0.0, "ry": 0.0, "ux": 0.0}
+    fields: dict[str, dict[str, np.ndarray]] = {}
+    plate = model.config.wing.structure is WingStructure.PLATE
+    if not plate:
+        weighted = elastic * (M @ elastic)
+        for label, e in zip(model.structural.dof_labels, weighted, strict=True):
+            where, dof = label.split(".")
+            if where != "F" and dof in energy:
+                energy[dof] += float(e)
+    across = model.config.wing.chordwise_elements + 1
+    mass = M.diagonal()
+    for side in ("R", "L"):
+        fields[side] = {}
+        if not plate:
+            for dof in energy:
+                nodes = model.span_lines[side]
+                fields[side][dof] = np.array([elastic[index[f"{n}.{dof}"]] for n in nodes])
+            continue
+        mean, twist, inplane = [], [], []
+        for k in range(1, len(model.span_lines[side]) + 1):
+            names = [f"{side}{k}c{j}" for j in range(across)]
+            rows = [index[f"{n}.uz"] for n in names]
+            w, m = elastic[rows], mass[rows]
+            x = np.array([model.node_positions[n][0] for n in names])
+            x_bar = float(m @ x) / float(m.sum())
+            w_bar = float(m @ w) / float(m.sum())
+            slope = float(m @ ((x - x_bar) * (w - w_bar))) / float(m @ (x - x_bar) ** 2)
+            u = elastic[[index[f"{n}.ux"] for n in names]]
+            energy["uz"] += float(m @ (w - slope * (x - x_bar)) ** 2)
+            energy["ry"] += float(m @ (slope * (x - x_bar)) ** 2)
+            energy["ux"] += float(m @ u**2)
+            mean.append(w_bar)
+            twist.append(-slope)
+            inplane.append(float(m @ u) / float(m.sum()))
+        fields[side] = {"uz": np.array(mean), "ry": np.array(twist), "ux": np.array(inplane)}
+    return energy, fields
 
 
 def describe_modes(
@@ -212,7 +302,6 @@ def describe_modes(
     """
     labels = model.structural.dof_labels
     M = model.structural.M
-    n_el = model.config.wing.n_elements
     index = {label: i for i, label in enumerate(labels)}
     R = rigid_body_modes(model)
     rigid_mass = R.T @ (M @ R) if R.shape[1] else np.zeros((0, 0))
@@ -236,15 +325,9 @@ def describe_modes(
             prefix = "rigid-body" if rigid else "fuselage"
             phrases.append(f"{prefix} {_FUSELAGE_WORDS[dominant]}")
             continue
-        by_dof = {dof: 0.0 for dof in ("uz", "ry", "ux")}
-        weighted = elastic * (M @ elastic)
-        for label, e in zip(labels, weighted, strict=True):
-            where, dof = label.split(".")
-            if where != "F" and dof in by_dof:
-                by_dof[dof] += e
+        by_dof, fields = _wing_fields(model, elastic, index)
         wing_dof = max(by_dof, key=lambda k: by_dof[k])
-        right = np.array([elastic[index[f"R{k}.{wing_dof}"]] for k in range(1, n_el + 1)])
-        left = np.array([elastic[index[f"L{k}.{wing_dof}"]] for k in range(1, n_el + 1)])
+        right, left = fields["R"][wing_dof], fields["L"][wing_dof]
         symmetry = "symmetric" if float(right @ left) >= 0.0 else "antisymmetric"
         field = right if np.max(np.abs(right)) >= np.max(np.abs(left)) else left
         significant = field[np.abs(field) > 0.05 * np.max(np.abs(field))]
@@ -267,11 +350,13 @@ def describe_modes(
 def vertical_force_loads(
     model: AircraftModel, nodes: Sequence[int], chordwise_offset_m: float
 ) -> tuple[np.ndarray, list[str]]:
-    """Unit vertical (z) forces at wing nodes, applied ``chordwise_offset_m`` ahead of the elastic axis.
+    """Unit vertical (z) forces at span stations, applied ``chordwise_offset_m`` ahead of the elastic axis.
 
-    One column per load point, right wing first then left, at the given node numbers
-    (1 = first node outboard of the root). Each column is the force and the moment of its
-    offset, ``r x F`` with ``r = (offset, 0, 0)``, ``F = (0, 0, 1)``: ``-offset`` about y.
+    One column per load point, right wing first then left, at the given span node numbers
+    (1 = first node outboard of the root). A beam wing takes the force at its node with the
+    moment of the offset, ``r x F`` with ``r = (offset, 0, 0)``, ``F = (0, 0, 1)``: ``-offset``
+    about y. A plate wing takes it at the node of that span station nearest the offset, with
+    the moment of what remains of the offset.
 
     Returns
     -------
@@ -280,12 +365,23 @@ def vertical_force_loads(
         ``F_R<k>`` then ``F_L<k>``.
     """
     labels = model.structural.dof_labels
+    index = {label: i for i, label in enumerate(labels)}
     columns, names = [], []
     for side in ("R", "L"):
         for k in nodes:
+            line_node = model.span_lines[side][k - 1]
+            station = [
+                name
+                for name in model.node_positions
+                if name == line_node or name.startswith(f"{side}{k}c")
+            ]
+            target = min(
+                station, key=lambda name: abs(model.node_positions[name][0] - chordwise_offset_m)
+            )
+            remaining = chordwise_offset_m - float(model.node_positions[target][0])
             vector = np.zeros(len(labels))
-            vector[labels.index(f"{side}{k}.uz")] = 1.0
-            vector[labels.index(f"{side}{k}.ry")] = -chordwise_offset_m
+            vector[index[f"{target}.uz"]] = 1.0
+            vector[index[f"{target}.ry"]] = -remaining
             columns.append(vector)
             names.append(f"F_{side}{k}")
     return np.column_stack(columns), names

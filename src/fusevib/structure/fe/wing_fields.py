@@ -16,7 +16,8 @@ otherwise; it does not differentiate the cubic, whose second derivative would ca
 
 The slope along the span ``s`` (from root to tip) is ``+rx`` on the right wing (span along +y)
 and ``-rx`` on the left wing (span along -y). The root node follows the fuselage:
-``w = uz_F + rx_F y_root``.
+``w = uz_F + rx_F y_root - ry_F x_root``. On a plate wing the fields are read along its
+mid-chord node line (the elastic axis of a uniform plate).
 
 The surface strain along the span at height ``c`` above the wing's neutral plane is
 ``epsilon = -c psi'`` (the upper skin shortens when the wing bends up).
@@ -34,7 +35,7 @@ import numpy as np
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import ArrayInput, FloatArray, as_vector
-from fusevib.structure.fe.aircraft_model import AircraftModel
+from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, AircraftModel, _rigid_link
 
 
 class WingSide(enum.Enum):
@@ -85,21 +86,23 @@ def _curvature_rows(nodes: FloatArray, slope: FloatArray, stations: FloatArray) 
 
 
 def _node_rows(model: AircraftModel, side: WingSide) -> tuple[FloatArray, FloatArray]:
-    """Rows mapping the DOF vector to each wing node's deflection and span slope: (n_nodes, n_dof)."""
+    """Rows mapping the DOF vector to each span-line node's deflection and span slope: (n_nodes, n_dof)."""
     labels = model.structural.dof_labels
     index = {label: i for i, label in enumerate(labels)}
-    n_el = model.config.wing.n_elements
+    line = model.span_lines[side.value]
     sign = 1.0 if side is WingSide.RIGHT else -1.0
-    w = np.zeros((n_el + 1, len(labels)))
-    slope = np.zeros((n_el + 1, len(labels)))
+    w = np.zeros((len(line) + 1, len(labels)))
+    slope = np.zeros((len(line) + 1, len(labels)))
     if "F.uz" in index:  # the root follows the fuselage (absent when it is clamped)
-        y_root = sign * 0.5 * model.config.fuselage.width
-        w[0, index["F.uz"]] = 1.0
-        w[0, index["F.rx"]] = y_root
-        slope[0, index["F.rx"]] = sign
-    for k in range(1, n_el + 1):
-        w[k, index[f"{side.value}{k}.uz"]] = 1.0
-        slope[k, index[f"{side.value}{k}.rx"]] = sign
+        first = model.node_positions[line[0]]
+        root = np.array([first[0], sign * 0.5 * model.config.fuselage.width, first[2]])
+        link = _rigid_link(root)
+        fuselage = [index[d] for d in FUSELAGE_DOFS]
+        w[0, fuselage] = link[2]
+        slope[0, fuselage] = sign * link[3]
+    for k, node in enumerate(line, start=1):
+        w[k, index[f"{node}.uz"]] = 1.0
+        slope[k, index[f"{node}.rx"]] = sign
     return w, slope
 
 
