@@ -216,7 +216,9 @@ def _aircraft_modes(path: Path, n_modes: int, as_json: bool) -> None:
         raise FusevibError(f"--n-modes: expected 1 to {structural.n_dof - 1}, got {n_modes}")
     result = modal_analysis(structural, n_modes=n_modes)
     names = describe_modes(model, result.mode_shapes, result.natural_frequencies_hz)
-    zeta = np.where(result.natural_frequencies_rad_s > 0.0, config.damping_ratio, 0.0)
+    omega = result.natural_frequencies_rad_s
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zeta = np.where(omega > 0.0, config.modal_damping(omega) / (2.0 * omega), 0.0)
     payload = {
         "aircraft": path.name,
         "supports": config.supports.kind.value,
@@ -225,7 +227,9 @@ def _aircraft_modes(path: Path, n_modes: int, as_json: bool) -> None:
         "dof_units": list(structural.dof_units),
         "natural_frequencies_hz": result.natural_frequencies_hz.tolist(),
         "natural_frequencies_rad_s": result.natural_frequencies_rad_s.tolist(),
-        "damped_frequencies_hz": (result.natural_frequencies_hz * np.sqrt(1 - zeta**2)).tolist(),
+        "damped_frequencies_hz": (
+            result.natural_frequencies_hz * np.sqrt(np.clip(1.0 - zeta**2, 0.0, None))
+        ).tolist(),
         "damping_ratios": zeta.tolist(),
         "mode_descriptions": list(names),
         "mode_shapes": result.mode_shapes.tolist(),

@@ -94,3 +94,36 @@ def test_newmark_checks_its_load_vectors() -> None:
     M = np.eye(2)
     with pytest.raises(ValidationError, match=r"load_vectors: expected shape \(2, n_inputs\)"):
         newmark(M, 0 * M, M, np.ones((3, 1)), np.ones((4, 1)), 0.1)
+
+
+def test_rayleigh_damped_aircraft_model_matches_newmark_with_alpha_m_plus_beta_k() -> None:
+    """Rayleigh damping from the TOML: the modal model (every mode) and Newmark on
+    C = alpha M + beta K solve the same equations."""
+    from fusevib.analysis.aircraft_response import (
+        AircraftLoadCase,
+        aircraft_state_space,
+        case_forces,
+    )
+    from fusevib.structure.aircraft import DEFAULT_TOML, parse_aircraft
+
+    text = DEFAULT_TOML.replace(
+        "modal_ratio = 0.05 ", "rayleigh_alpha = 0.8\nrayleigh_beta = 2.0e-4\n# "
+    )
+    config = parse_aircraft(text)
+    assert config.rayleigh == (0.8, 2.0e-4)
+    aircraft = build_aircraft(config)
+    model = aircraft.structural
+    system = aircraft_state_space(aircraft, n_modes=model.n_dof)
+    dt = 5e-4
+    t = np.arange(0.0, DURATION_S + dt / 2, dt)
+    u = case_forces(AircraftLoadCase.VALIDATION_STEP, t)
+    modal = simulate_model(discretize(system, dt, Hold.ZOH), u)[0]
+    loads, _ = vertical_force_loads(aircraft, (6, 12, 18, 24, 30), 0.25 * config.wing.chord)
+    C = 0.8 * model.M + 2.0e-4 * model.K
+    x = newmark(model.M, C, model.K, loads, u, dt)
+    rows = [model.dof_labels.index(name) for name in system.output_names]
+    direct = x[:, rows]
+    peak = np.max(np.abs(modal), axis=0)
+    moved = peak > 1e-6 * peak.max()
+    error = np.max(np.abs(direct - modal)[:, moved], axis=0) / peak[moved]
+    assert np.all(error < 2e-3)

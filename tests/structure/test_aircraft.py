@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from fusevib.cli import main
@@ -118,3 +119,20 @@ def test_init_aircraft_writes_a_file_that_reads_back(
             assert "#" in line, f"key without a comment: {line}"
     assert main(["init", "aircraft", "--out", str(target)]) == 2  # never overwrites
     assert "exists" in capsys.readouterr().err
+
+
+def test_damping_is_modal_or_rayleigh_not_both() -> None:
+    from fusevib.structure.aircraft import parse_aircraft
+
+    both = "[damping]\nmodal_ratio = 0.05\nrayleigh_alpha = 0.5\nrayleigh_beta = 1e-4\n"
+    with pytest.raises(ValidationError, match=r"either modal_ratio or rayleigh_alpha"):
+        parse_aircraft(both, source="a.toml")
+    half = "[damping]\nrayleigh_alpha = 0.5\n"
+    with pytest.raises(
+        ValidationError, match=r"a.toml, line 1: damping: missing key 'rayleigh_beta'"
+    ):
+        parse_aircraft(half, source="a.toml")
+    config = parse_aircraft("[damping]\nrayleigh_alpha = 0.5\nrayleigh_beta = 1e-4\n")
+    omega = np.array([0.0, 10.0])
+    # 2 zeta omega = alpha + beta omega^2: the rigid-body mode gets alpha.
+    assert np.allclose(config.modal_damping(omega), [0.5, 0.5 + 1e-2])

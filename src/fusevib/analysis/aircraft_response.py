@@ -6,7 +6,7 @@ of the chord by default, the aerodynamic centre), with the torque of its offset,
 evenly along each wing (``k n / 5`` for ``k = 1 .. 5``: the tip is the last). Inputs are named
 ``F_R<k>`` (right wing, root to tip) then ``F_L<k>``.
 
-The cases (:class:`AircraftLoadCase`), 5 s at the aircraft's modal damping (5 % by default):
+The cases (:class:`AircraftLoadCase`), 5 s at the aircraft's damping (5 % modal by default):
 
 - ``step``: -10 N at each of the five points of the right wing, -20 N at those of the left;
 - ``sine``: 10 N at 10 Hz at the five points of both wings (``sin(2 pi 10 t)``);
@@ -128,7 +128,7 @@ def aircraft_state_space(
     Parameters
     ----------
     model : AircraftModel
-        The assembled aircraft; its ``damping_ratio`` is applied to every mode.
+        The assembled aircraft; its damping (modal ratio or Rayleigh) is applied to every mode.
     n_modes : int, default 40
         Lowest modes computed; of these, the modes the ten forces cannot excite (no modal
         force: fore-aft, side and yaw motion under vertical forces on the symmetric aircraft,
@@ -156,7 +156,7 @@ def aircraft_state_space(
         modes,
         [],
         [*fuselage, *wing],
-        damping_ratio=model.config.damping_ratio,
+        damping_terms=model.config.modal_damping(modes.natural_frequencies_rad_s),
         load_vectors=loads,
         input_names=names,
     )

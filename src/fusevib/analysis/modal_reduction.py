@@ -33,6 +33,7 @@ def modal_state_space(
     output_dofs: Sequence[str],
     *,
     damping_ratio: float | Sequence[float] = 0.05,
+    damping_terms: Sequence[float] | np.ndarray | None = None,
     quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
     load_vectors: np.ndarray | None = None,
     input_names: Sequence[str] = (),
@@ -54,6 +55,10 @@ def modal_state_space(
         DOFs whose displacement (m, rad) or velocity is output.
     damping_ratio : float or sequence of float, default 0.05
         Modal damping ratio, one for all modes or one per mode.
+    damping_terms : sequence of float, optional
+        Instead of ``damping_ratio``: the modal damping terms ``2 zeta_r omega_r`` (1/s), one
+        per mode, e.g. ``alpha + beta omega_r^2`` for Rayleigh damping (which damps a
+        rigid-body mode too, where no ratio exists).
     quantity : ResponseQuantity
         ``DISPLACEMENT`` or ``VELOCITY``.
     load_vectors : ndarray, shape (n_dof, n_inputs), optional
@@ -70,9 +75,17 @@ def modal_state_space(
     X = modal.mode_shapes
     n = X.shape[1]
     omega = modal.natural_frequencies_rad_s
-    zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n,))
-    if np.any(zeta < 0.0) or np.any(zeta >= 1.0):
-        raise ValidationError(f"damping_ratio: expected ratios in [0, 1), got {zeta.tolist()}")
+    if damping_terms is None:
+        zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n,))
+        if np.any(zeta < 0.0) or np.any(zeta >= 1.0):
+            raise ValidationError(f"damping_ratio: expected ratios in [0, 1), got {zeta.tolist()}")
+        terms = 2.0 * zeta * omega
+    else:
+        terms = np.asarray(damping_terms, dtype=float)
+        if terms.shape != (n,) or np.any(terms < 0.0):
+            raise ValidationError(
+                f"damping_terms: expected {n} non-negative values (1/s), got {terms.tolist()}"
+            )
     rows_out = [index_of(model.dof_labels, dof, "output_dofs") for dof in output_dofs]
     readings = X[rows_out]
     names_out = tuple(output_dofs)
@@ -100,9 +113,7 @@ def modal_state_space(
         modal_loads = X.T @ loads
         names_in = tuple(input_names) or tuple(f"u{j + 1}" for j in range(loads.shape[1]))
         units_in = ("N",) * loads.shape[1]
-    A = np.block(
-        [[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2.0 * zeta * omega)]]
-    )
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(terms)]])
     B = np.vstack([np.zeros((n, modal_loads.shape[1])), modal_loads])
     if quantity is ResponseQuantity.DISPLACEMENT:
         C = np.hstack([readings, np.zeros((readings.shape[0], n))])

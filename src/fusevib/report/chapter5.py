@@ -73,12 +73,13 @@ def run_chapter5(
         *[f"R{k}.rx" for k in range(1, n + 1)],
         *[f"L{k}.rx" for k in range(1, n + 1)],
     ]
+    modes = modal_analysis(model, n_modes=40)
     system = modal_state_space(
         model,
-        modal_analysis(model, n_modes=40),
+        modes,
         [],
         outputs,
-        damping_ratio=config.damping_ratio,
+        damping_terms=config.modal_damping(modes.natural_frequencies_rad_s),
         load_vectors=loads,
     )
     discrete = discretize(system, DT_S, Hold.ZOH)

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from fusevib.core.exceptions import ValidationError
 
 
@@ -201,13 +203,31 @@ class PointMass:
 
 @dataclass(frozen=True)
 class AircraftConfig:
-    """The whole aircraft description."""
+    """The whole aircraft description.
+
+    Damping is modal: ``damping_ratio`` on every elastic mode, unless ``rayleigh`` gives
+    ``(alpha, beta)`` (1/s, s) for ``C = alpha M + beta K``, i.e. the modal damping term
+    ``2 zeta_r omega_r = alpha + beta omega_r^2`` (see :meth:`modal_damping`).
+    """
 
     wing: WingConfig
     fuselage: FuselageConfig
     supports: SupportsConfig
     damping_ratio: float = 0.05
     point_masses: tuple[PointMass, ...] = field(default_factory=tuple)
+    rayleigh: tuple[float, float] | None = None
+
+    def modal_damping(self, omega_rad_s: np.ndarray) -> np.ndarray:
+        """The modal damping terms ``2 zeta_r omega_r`` (1/s) of modes at ``omega_rad_s``.
+
+        A rigid-body mode (``omega = 0``) has none under modal damping, and ``alpha`` under
+        Rayleigh damping.
+        """
+        omega = np.asarray(omega_rad_s, dtype=float)
+        if self.rayleigh is None:
+            return np.asarray(2.0 * self.damping_ratio * omega)
+        alpha, beta = self.rayleigh
+        return np.asarray(alpha + beta * omega**2)
 
 
 DEFAULT_TOML = """\
@@ -244,6 +264,9 @@ side_face_stiffness = 29818.0  # N/m^3: elastic foundation on one side face (the
 
 [damping]
 modal_ratio = 0.05         # -: modal damping ratio of every mode (thesis: 5 %)
+# Or Rayleigh damping C = alpha M + beta K instead of modal_ratio (not both):
+# rayleigh_alpha = 0.5     # 1/s: mass-proportional coefficient
+# rayleigh_beta = 1.0e-4   # s: stiffness-proportional coefficient
 
 # Point masses (payload, avionics), as many as needed:
 # [[point_mass]]
@@ -268,7 +291,7 @@ _SCHEMA: dict[str, tuple[str, ...]] = {
     "wing.section.material": ("E", "nu", "rho"),
     "fuselage": ("length", "width", "height", "mass"),
     "supports": ("kind", "top_face_stiffness", "side_face_stiffness"),
-    "damping": ("modal_ratio",),
+    "damping": ("modal_ratio", "rayleigh_alpha", "rayleigh_beta"),
     "point_mass": ("name", "mass", "position"),
 }
 _EXPLICIT = ("EI_flap", "EI_chord", "GJ", "EA", "mass_per_length", "polar_inertia_per_length")
@@ -476,6 +499,32 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
         raise ValidationError(
             f"{locate.where('damping.modal_ratio')}: expected 0 <= ratio < 1, got {ratio}"
         )
+    rayleigh: tuple[float, float] | None = None
+    given = [k for k in ("rayleigh_alpha", "rayleigh_beta") if k in damp]
+    if given:
+        if "modal_ratio" in damp:
+            raise ValidationError(
+                f"{locate.where('damping.' + given[0])}: give either modal_ratio or "
+                "rayleigh_alpha and rayleigh_beta, not both"
+            )
+        if len(given) == 1:
+            other = "rayleigh_beta" if given[0] == "rayleigh_alpha" else "rayleigh_alpha"
+            raise ValidationError(f"{locate.where('damping')}: missing key {other!r}")
+        rayleigh = (
+            _number(
+                damp["rayleigh_alpha"],
+                locate.where("damping.rayleigh_alpha"),
+                "1/s",
+                positive=False,
+            ),
+            _number(
+                damp["rayleigh_beta"], locate.where("damping.rayleigh_beta"), "s", positive=False
+            ),
+        )
+        if min(rayleigh) < 0.0:
+            raise ValidationError(
+                f"{locate.where('damping.rayleigh_alpha')}: expected alpha, beta >= 0, got {rayleigh}"
+            )
     masses = []
     raw_masses = content.get("point_mass", [])
     if not isinstance(raw_masses, list):
@@ -515,6 +564,7 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
         supports=supports,
         damping_ratio=ratio,
         point_masses=tuple(masses),
+        rayleigh=rayleigh,
     )
 
 
