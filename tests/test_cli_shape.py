@@ -103,3 +103,27 @@ def test_bad_layouts_exit_2(
     assert code == 2
     assert message in err, err
     assert "bad.toml" in err or "VOLTAGES" in err
+
+
+def test_shape_modal_and_thesis_correction_options(
+    files: tuple[Path, Path], capsys: pytest.CaptureFixture[str]
+) -> None:
+    csv, layout = files
+    base = ["shape", str(csv), "--layout", str(layout), "--boundary", "cantilever", "--json"]
+    code, stdout, err = run([*base, "--method", "modal", "--n-modes", "8"], capsys)
+    assert code == 0, err
+    result = json.loads(stdout)
+    x, w = np.array(result["x"]), np.array(result["deflection"])
+    exact = P * x**2 * (3 * L - x) / (6 * EI)
+    # Eight cantilever modes fitted to twelve patches: within 1 % of the tip deflection.
+    assert np.max(np.abs(w[0] - exact)) < 1e-2 * exact[-1]
+    code, _, err = run([*base, "--method", "modal", "--n-modes", "13"], capsys)
+    assert code == 2
+    assert "--n-modes: expected 1 to 12" in err
+    code, _, err = run([*base, "--thesis-correction", "2"], capsys)
+    assert code == 2
+    assert "--thesis-correction: only with --method thesis" in err
+    # The Appendix B pattern numbers 30 patches: on 12 it is refused, naming the patch.
+    code, _, err = run([*base, "--method", "thesis", "--thesis-correction", "2"], capsys)
+    assert code == 2
+    assert "patch numbers must be 1 to 12" in err

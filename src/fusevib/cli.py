@@ -927,13 +927,32 @@ def shape(
     ],
     method: Annotated[
         ReconstructionMethod,
-        typer.Option("--method", help="curvature (right) or thesis (Eq. 4.6)."),
+        typer.Option(
+            "--method",
+            help="curvature (right), modal (least-squares fit of uniform-beam modes) or "
+            "thesis (Eq. 4.6 as printed).",
+        ),
     ] = ReconstructionMethod.CURVATURE,
     out: Annotated[
         Path | None,
         typer.Option("--out", help="CSV of the deflection (m) at the patch boundaries."),
     ] = None,
     json_output: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+    n_modes: Annotated[
+        int,
+        typer.Option(
+            "--n-modes",
+            help="modal only: uniform-beam modes fitted (at most the number of patches).",
+        ),
+    ] = 8,
+    correction: Annotated[
+        float | None,
+        typer.Option(
+            "--thesis-correction",
+            help="thesis only: apply its Appendix B correction factor with this divisor "
+            "(the source's value is illegible; 1 is its legible lines).",
+        ),
+    ] = None,
 ) -> None:
     """Rebuild the deflection at the patch boundaries from PVDF patch voltages.
 
@@ -955,7 +974,29 @@ def shape(
             f"VOLTAGES: expected {patches.n_patches} voltage columns (one per patch in "
             f"{layout.name}), got {record.n_channels}"
         )
-    result = reconstruct(record.values, patches, boundary=boundary, method=method)
+    basis = None
+    if method is ReconstructionMethod.MODAL:
+        from fusevib.sensing.mode_basis import ModeBasis
+
+        if not 1 <= n_modes <= patches.n_patches:
+            raise FusevibError(
+                f"--n-modes: expected 1 to {patches.n_patches} (the number of patches), "
+                f"got {n_modes}"
+            )
+        if not patches.contiguous:
+            raise FusevibError("--method modal: expected contiguous patches in the layout")
+        clamped = 2 if boundary is Boundary.CLAMPED_CLAMPED else 1
+        basis = ModeBasis.uniform_beam(patches, clamped, n_modes)
+    fix = None
+    if correction is not None:
+        from fusevib.sensing.reconstruction import ThesisCorrection
+
+        if method is not ReconstructionMethod.THESIS:
+            raise FusevibError("--thesis-correction: only with --method thesis")
+        fix = ThesisCorrection(divisor=correction)
+    result = reconstruct(
+        record.values, patches, boundary=boundary, method=method, modes=basis, correction=fix
+    )
     if target is not None:
         header = [f"w@{x:.6g}" for x in result.x]
         write_columns_csv(target, header, result.deflection)

@@ -16,18 +16,32 @@ patch; second-order accurate otherwise). Boundary conditions:
 ``thesis``: the thesis's Eqs. 4.6-4.7 as printed, for comparison only:
 ``a_i = -2 Phi_i / (h_s^2 + h_s h_b h31)`` taken as the slope of patch ``i`` and
 ``z_i = a_i l_i + z_{i-1}`` from ``z_0 = 0``. Eq. 4.6 is not even dimensionally consistent
-(``h_s^2`` and ``h_s h_b h31`` have different units); its correction factor (Appendix B) is
-garbled in the source text and is not offered.
+(``h_s^2`` and ``h_s h_b h31`` have different units). Its "correction factor" is offered as
+:class:`ThesisCorrection`, transcribed from the thesis's Appendix B script: from patch 17 of
+30 on, each patch's slope gets the slope of patch 16 or 17 added (the script's pattern), divided
+by a factor whose value the source text has lost (garbled ``/(correction factor``); the default
+divisor 1 is the script's lines that do survive (``a(17) = ... + a(16)``). The script also plots
+``z / 815``, an unexplained scale not reproduced. It is an ad hoc fix for the wrong equation,
+and the ``curvature`` method needs none.
+
+``modal``: the slope changes are fitted by least squares with the slope changes of a set of
+mode shapes (:class:`fusevib.sensing.mode_basis.ModeBasis`: a uniform beam's, or the FE
+model's), ``q = argmin |S q - d|``, and the deflection is rebuilt as ``w = Psi_w q``. With the
+modes of the real structure and fewer modes than patches it filters noise and can rebuild
+between patches; with too few modes it cannot represent a static shape (a tip load needs many
+cantilever modes), so the mode count is the user's trade-off.
 """
 
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from fusevib.core.exceptions import DimensionError, ValidationError
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array
+from fusevib.sensing.mode_basis import ModeBasis
 from fusevib.sensing.piezo import PatchLayout
 
 
@@ -44,6 +58,45 @@ class Method(enum.Enum):
 
     CURVATURE = "curvature"
     THESIS = "thesis"
+    MODAL = "modal"
+
+
+#: The thesis's Appendix B: the patch (1-based, of 30) whose slope is added to each later patch.
+APPENDIX_B_REFERENCES = {
+    17: 16, 18: 16, 19: 16, 20: 17, 21: 17, 22: 17, 23: 16,
+    24: 16, 25: 16, 26: 16, 27: 17, 28: 17, 29: 17, 30: 17,
+}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ThesisCorrection:
+    """The thesis's slope "correction factor" (Appendix B), for the ``thesis`` method only.
+
+    Attributes
+    ----------
+    references : dict of int to int
+        For each corrected patch (1-based), the patch whose slope is added to it.
+    divisor : float
+        The added slope is divided by this (its value is illegible in the source).
+    """
+
+    references: dict[int, int] = field(default_factory=lambda: dict(APPENDIX_B_REFERENCES))
+    divisor: float = 1.0
+
+    def apply(self, slopes: FloatArray) -> FloatArray:
+        """Corrected segment slopes, shape (n_samples, n_patches)."""
+        n = slopes.shape[1]
+        bad = [p for pair in self.references.items() for p in pair if not 1 <= p <= n]
+        if bad:
+            raise ValidationError(
+                f"correction: patch numbers must be 1 to {n} (the layout's patches), got {bad[0]}"
+            )
+        if self.divisor == 0.0:
+            raise ValidationError("correction: expected a non-zero divisor, got 0")
+        corrected = slopes.copy()
+        for patch, reference in sorted(self.references.items()):
+            corrected[:, patch - 1] += corrected[:, reference - 1] / self.divisor
+        return corrected
 
 
 @dataclass(frozen=True)
@@ -72,6 +125,8 @@ def reconstruct(
     *,
     boundary: Boundary = Boundary.CANTILEVER,
     method: Method = Method.CURVATURE,
+    modes: ModeBasis | None = None,
+    correction: ThesisCorrection | None = None,
 ) -> Deflection:
     """Deflection at the patch boundaries, vectorised over time samples.
 
@@ -84,14 +139,42 @@ def reconstruct(
     boundary : Boundary
         Cantilever, clamped-clamped or root-frame (module docstring).
     method : Method
-        ``curvature`` (default) or the thesis's ``thesis``.
+        ``curvature`` (default), ``modal`` or the thesis's ``thesis``.
+    modes : ModeBasis, optional
+        The mode shapes of the ``modal`` method (required by it). With ``boundary``
+        ``cantilever`` or ``root-frame`` they should satisfy the root clamp; with
+        ``clamped-clamped`` both.
+    correction : ThesisCorrection, optional
+        The thesis's correction factor, ``thesis`` method only.
     """
     boundary, method = Boundary(boundary), Method(method)
     phi = as_signal_array(voltages, "voltages", n_channels=layout.n_patches)
     x = layout.boundaries
     lengths = layout.lengths
+    if correction is not None and method is not Method.THESIS:
+        raise ValidationError("correction: the correction factor belongs to the thesis method")
+    if method is Method.MODAL:
+        if modes is None:
+            raise ValidationError("modes: the modal method needs a ModeBasis (mode shapes)")
+        if modes.deflection.shape[0] != x.size:
+            raise DimensionError(
+                f"modes: expected shapes at the {x.size} patch boundaries, got "
+                f"{modes.deflection.shape[0]}"
+            )
+        if modes.n_modes > layout.n_patches:
+            raise ValidationError(
+                f"modes: expected at most {layout.n_patches} modes (one per patch), got "
+                f"{modes.n_modes}"
+            )
+        change = -phi / layout.gains[None, :]
+        q = np.linalg.lstsq(modes.slope_changes, change.T, rcond=None)[0]  # (n_modes, N)
+        return Deflection(x=x, deflection=(modes.deflection @ q).T, slope=(modes.slope @ q).T)
+    if modes is not None:
+        raise ValidationError("modes: mode shapes are only used by the modal method")
     if method is Method.THESIS:
         a = -2.0 * phi / (layout.h_s**2 + layout.h_s * layout.h_b * layout.h31)[None, :]
+        if correction is not None:
+            a = correction.apply(a)
         w = np.concatenate(
             [np.zeros((phi.shape[0], 1)), np.cumsum(a * lengths[None, :], axis=1)], axis=1
         )
