@@ -34,6 +34,8 @@ class ChapterResult:
     comparison: list[dict[str, Any]]
     figures: list[tuple[str, str, bytes]] = field(default_factory=list)  # (file, caption, png)
     notes: list[str] = field(default_factory=list)
+    tables: list[tuple[str, list[str], list[list[Any]]]] = field(default_factory=list)
+    # (caption, header, rows)
 
 
 def comparison_row(

@@ -1,6 +1,8 @@
 """Thesis Chapter 4: deflection rebuilt from PVDF patches, the right way and the thesis's way.
 
-Two of the thesis's cases against their closed forms (Euler-Bernoulli):
+Two of the thesis's cases against their closed forms (Euler-Bernoulli), then the studies of
+:mod:`fusevib.report.chapter4_studies` (convergence with the patch count, the harmonic
+cantilever, the FE wing under 750 N, the measurement chain on a step):
 
 - the 1.651 m wing as a cantilever with 30 patches and a tip load (its Ch. 4 wing case; the
   wing's stiffness is fusevib's default section, since the thesis's Table 6 is not in its text);
@@ -21,6 +23,13 @@ import numpy as np
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter2 import ChapterResult
+from fusevib.report.chapter4_studies import (
+    MODAL_MODES,
+    convergence_table,
+    fe_wing_uniform_load,
+    harmonic_cantilever,
+    step_through_the_chain,
+)
 from fusevib.sensing.piezo import PatchLayout, patch_voltages
 from fusevib.sensing.reconstruction import Boundary, Method, reconstruct
 from fusevib.structure.aircraft import default_aircraft
@@ -96,7 +105,7 @@ def _case(
 
 
 def run_chapter4(
-    figures_dir: Path, *, progress: Callable[[str], None] = lambda _: None
+    figures_dir: Path, *, quick: bool = False, progress: Callable[[str], None] = lambda _: None
 ) -> ChapterResult:
     """Run the Chapter 4 cases and write their figures and data into ``figures_dir``."""
     progress("chapter 4: PVDF patches and the rebuilt deflection")
@@ -139,8 +148,9 @@ def run_chapter4(
         "Deflection of the clamped-clamped steel beam rebuilt from 25 patches (thesis Fig. 42). "
         "The thesis method cannot satisfy the far clamp.",
     )
+    studies(result, figures_dir, EI, quick=quick)
     wc, cc = result.metrics["wing_cantilever"], result.metrics["clamped_clamped_beam"]
-    result.notes = [
+    result.notes[:0] = [
         "A uniform-electrode patch measures the change of slope over its length (thesis Eq. 4.3), "
         "not a slope: Eq. 4.6 reads it as a slope, and Eq. 4.7 then sums slope changes into the "
         "slope curve, not the deflection. On the cantilever wing its largest error is "
@@ -149,5 +159,56 @@ def run_chapter4(
         f"clamped-clamped beam {cc['thesis_method_max_error_relative'] * 100:.0f} % against "
         f"{cc['fusevib_max_error_relative'] * 100:.2f} %.",
         "Eq. 4.6 is not dimensionally consistent: h_s^2 (m^2) is added to h_s h_b h31 (V).",
+        "The thesis's correction factor (Appendix B: from patch 17 of 30 on, each slope gets "
+        "the slope of patch 16 or 17 added, divided by a factor its text has lost) is applied "
+        "as transcribed, with divisor 1. It patches the outer wing and leaves the inner "
+        "error, where the largest difference lies: the equation, not the sensor, is wrong.",
+        "Table 8 (the harmonic case's beam) is missing from the thesis's text; the Table 9 "
+        "steel section as a cantilever stands in for it.",
     ]
     return result
+
+
+def studies(result: ChapterResult, figures_dir: Path, EI: float, *, quick: bool) -> None:
+    """Convergence table, harmonic cantilever, FE wing and high-pass cases into ``result``."""
+    rows = convergence_table(EI)
+    result.metrics["convergence"] = rows
+    result.tables.append(
+        (
+            "Largest error of the rebuilt deflection / largest deflection, by patch count "
+            f"(closed-form Euler-Bernoulli truth; modal: up to {MODAL_MODES} uniform-beam modes, "
+            "at most half the patches)",
+            ["case", "patches", "curvature (fusevib)", "modal", "thesis Eqs. 4.6-4.7"],
+            [
+                [
+                    str(row["case"]),
+                    int(row["patches"]),  # type: ignore[call-overload]
+                    *(
+                        f"{100 * row['error_relative'][m]:.3g} %"  # type: ignore[index]
+                        for m in ("curvature", "modal", "thesis")
+                    ),
+                ]
+                for row in rows
+            ],
+        )
+    )
+    result.metrics["harmonic_cantilever"] = harmonic_cantilever(figures_dir, result, quick=quick)
+    result.metrics["fe_wing_750n"] = fe_wing_uniform_load(figures_dir, result)
+    result.metrics["step_high_pass"] = step_through_the_chain(figures_dir, result)
+    harmonic, wing = result.metrics["harmonic_cantilever"], result.metrics["fe_wing_750n"]
+    errors = wing["max_error_relative"]
+    result.notes.append(
+        "Harmonic cantilever, 0-800 Hz: the tip admittance rebuilt from 25 patches is within "
+        f"{100 * harmonic['admittance_max_error_relative']:.2f} % of the peak of Eq. 4.9 across "
+        "the band; the 298 Hz shape within "
+        f"{100 * harmonic['shape_298_hz_max_error_relative']:.1f} % (curvature: second order "
+        "in the patch length, coarse for the third mode's curvature) and "
+        f"{100 * harmonic['shape_298_hz_modal_method_max_error_relative']:.2g} % with the "
+        "beam's ten modes; the thesis method is off by "
+        f"{100 * harmonic['shape_298_hz_thesis_method_max_error_relative']:.0f} %."
+    )
+    result.notes.append(
+        "FE wing, 750 N uniform, 30 patches: largest error "
+        + ", ".join(f"{name} {100 * value:.3g} %" for name, value in errors.items())
+        + "."
+    )

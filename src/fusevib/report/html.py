@@ -58,6 +58,22 @@ def comparison_table(rows: Sequence[dict[str, Any]]) -> str:
     )
 
 
+def simple_table(caption: str, header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """An HTML table with a caption; numbers right-aligned."""
+
+    def cell(value: Any) -> str:
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            return f'<td class="num">{_number(value)}</td>'
+        return f"<td>{html.escape(str(value))}</td>"
+
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "\n".join("<tr>" + "".join(cell(v) for v in row) + "</tr>" for row in rows)
+    return (
+        f"<table><caption>{html.escape(caption)}</caption><thead><tr>{head}</tr></thead>"
+        f"<tbody>{body}</tbody></table>"
+    )
+
+
 def escape(text: str) -> str:
     """HTML-escape ``text`` (quotes included)."""
     return html.escape(text)

@@ -37,10 +37,12 @@ def _stage(name: str, run: Callable[[], ChapterResult]) -> ChapterResult:
 
 
 def _section(title: str, intro: str, chapter: ChapterResult) -> tuple[str, str]:
-    """One report section: introduction, figures, notes, comparison table."""
+    """One report section: introduction, figures, tables, notes, comparison table."""
     body = f"<p>{html.escape(intro)}</p>" + "".join(
         html.figure_block(png, caption, name) for name, caption, png in chapter.figures
     )
+    for caption, header, rows in chapter.tables:
+        body += html.simple_table(caption, header, rows)
     if chapter.notes:
         body += '<h3>Where the thesis is wrong, and what fusevib does</h3><ul class="notes">'
         body += "".join(f"<li>{html.escape(note)}</li>" for note in chapter.notes) + "</ul>"
@@ -105,7 +107,10 @@ def run_reproduce(
             "chapter 3 (finite-element aircraft)",
             lambda: run_chapter3(figures, quick=quick, progress=progress),
         )
-        ch4 = _stage("chapter 4 (PVDF sensing)", lambda: run_chapter4(figures, progress=progress))
+        ch4 = _stage(
+            "chapter 4 (PVDF sensing)",
+            lambda: run_chapter4(figures, quick=quick, progress=progress),
+        )
         ch5 = _stage(
             "chapter 5 (predictor under turbulence)",
             lambda: run_chapter5(figures, quick=quick, progress=progress),
