@@ -90,3 +90,49 @@ def test_reconstruction_options_are_checked() -> None:
         reconstruct(v, layout, method=Method.MODAL, modes=other)
     with pytest.raises(ValidationError, match=r"n_modes: expected 1 to 4"):
         ModeBasis.uniform_beam(layout, 1, 5)
+
+
+def test_wing_patch_voltages_from_beam_and_plate_wings() -> None:
+    """Voltages read from the FE aircraft equal the patch law on its slopes (beam), and a plate
+    wing of the same section gives the same voltages to within its plate effects (nu = 0)."""
+    import dataclasses
+
+    import scipy.sparse
+    import scipy.sparse.linalg
+
+    from fusevib.sensing.piezo import wing_patch_voltages
+    from fusevib.structure.aircraft import SupportKind, WingStructure, default_aircraft
+    from fusevib.structure.fe.aircraft_model import build_aircraft
+    from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
+
+    base = default_aircraft()
+    solid = dataclasses.replace(base.wing.solid, nu=0.0)
+    layout = PatchLayout.uniform(0.0, base.wing.semi_span, 30, h_b=solid.thickness)
+    tips = {}
+    for structure in (WingStructure.BEAM, WingStructure.PLATE):
+        wing = dataclasses.replace(base.wing, structure=structure, solid=solid)
+        config = dataclasses.replace(
+            base, wing=wing, supports=dataclasses.replace(base.supports, kind=SupportKind.FIXED)
+        )
+        aircraft = build_aircraft(config)
+        model = aircraft.structural
+        n = config.wing.n_elements
+        force = np.zeros(model.n_dof)
+        tip_nodes = (
+            [f"R{n}"]
+            if structure is WingStructure.BEAM
+            else [f"R{n}c{j}" for j in range(config.wing.chordwise_elements + 1)]
+        )
+        for name in tip_nodes:
+            force[model.dof_labels.index(f"{name}.uz")] = 1.0 / len(tip_nodes)
+        x = scipy.sparse.linalg.spsolve(scipy.sparse.csc_array(model.K), force)
+        voltages = wing_patch_voltages(aircraft, WingSide.RIGHT, layout) @ x
+        if structure is WingStructure.BEAM:
+            slopes = wing_field(aircraft, WingSide.RIGHT, layout.boundaries, WingQuantity.SLOPE) @ x
+            assert np.allclose(voltages, patch_voltages(slopes[None, :], layout)[0], rtol=1e-12)
+        tips[structure] = voltages
+    beam, plate = tips[WingStructure.BEAM], tips[WingStructure.PLATE]
+    # The plate's patches read the beam's voltages; near the tip, where the load is spread
+    # over the chord and the curvature vanishes, the plate's own field departs a little.
+    assert np.allclose(plate[:25], beam[:25], rtol=5e-3)
+    assert np.allclose(plate, beam, rtol=2e-2)

@@ -18,11 +18,16 @@ constant, volts per metre per unit strain) and ``h_s = 2e-3`` m.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from fusevib.core.exceptions import DimensionError, ValidationError
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+
+if TYPE_CHECKING:
+    from fusevib.structure.fe.aircraft_model import AircraftModel
+    from fusevib.structure.fe.wing_fields import WingSide
 
 #: Thesis Table 9: PVDF piezoelectric constant (V/m) and sensor thickness (m).
 THESIS_H31_V_PER_M = 0.4e9
@@ -170,4 +175,42 @@ def patch_voltages(boundary_slopes: ArrayInput, layout: PatchLayout) -> FloatArr
         _ = layout.boundaries  # raises unless the patches are contiguous
         change = np.diff(at_edges, axis=1)
     voltages: FloatArray = -layout.gains[None, :] * change
+    return voltages
+
+
+def wing_patch_voltages(model: AircraftModel, side: WingSide, layout: PatchLayout) -> FloatArray:
+    """Matrix from the FE aircraft's DOF vector to the open-circuit voltages of patches on a wing.
+
+    Each row is ``-(h31 h_s r / l_i) [w'(x_i) - w'(x_{i-1})]`` read from the FE slopes at the
+    patch ends (:func:`fusevib.structure.fe.wing_fields.wing_field`). On a plate wing the patch
+    covers the whole chord and its electrode averages the strain over its area: the slope
+    change is averaged over every chord station. ``voltages = displacements @ W.T``, or
+    ``W @ X`` for the voltages' mode shapes (outputs of a modal model).
+
+    Parameters
+    ----------
+    model : AircraftModel
+        The assembled aircraft (beam or plate wings).
+    side : WingSide
+        The wing the patches are on.
+    layout : PatchLayout
+        Patch positions, m from the wing root.
+
+    Returns
+    -------
+    ndarray, shape (n_patches, n_dof)
+    """
+    from fusevib.structure.aircraft import WingStructure
+    from fusevib.structure.fe.wing_fields import WingQuantity, wing_field
+
+    wing = model.config.wing
+    lines: list[int | None] = [None]
+    if wing.structure is WingStructure.PLATE:
+        lines = list(range(wing.chordwise_elements + 1))
+    rows = np.zeros((layout.n_patches, model.structural.n_dof))
+    for line in lines:
+        start = wing_field(model, side, layout.x_start, WingQuantity.SLOPE, chord_index=line)
+        end = wing_field(model, side, layout.x_end, WingQuantity.SLOPE, chord_index=line)
+        rows += (end - start) / len(lines)
+    voltages: FloatArray = -layout.gains[:, None] * rows
     return voltages

@@ -35,6 +35,7 @@ import numpy as np
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import ArrayInput, FloatArray, as_vector
+from fusevib.structure.aircraft import WingStructure
 from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, AircraftModel, _rigid_link
 
 
@@ -85,11 +86,28 @@ def _curvature_rows(nodes: FloatArray, slope: FloatArray, stations: FloatArray) 
     return rows
 
 
-def _node_rows(model: AircraftModel, side: WingSide) -> tuple[FloatArray, FloatArray]:
+def _line(model: AircraftModel, side: WingSide, chord_index: int | None) -> tuple[str, ...]:
+    """The span-line node names: the elastic axis, or chord station ``chord_index`` of a plate."""
+    if chord_index is None:
+        return model.span_lines[side.value]
+    wing = model.config.wing
+    if wing.structure is not WingStructure.PLATE:
+        raise ValidationError("chord_index: only a plate wing has chord stations")
+    if not 0 <= chord_index <= wing.chordwise_elements:
+        raise ValidationError(
+            f"chord_index: expected 0 to {wing.chordwise_elements} (leading to trailing edge), "
+            f"got {chord_index}"
+        )
+    return tuple(f"{side.value}{k}c{chord_index}" for k in range(1, wing.n_elements + 1))
+
+
+def _node_rows(
+    model: AircraftModel, side: WingSide, chord_index: int | None = None
+) -> tuple[FloatArray, FloatArray]:
     """Rows mapping the DOF vector to each span-line node's deflection and span slope: (n_nodes, n_dof)."""
     labels = model.structural.dof_labels
     index = {label: i for i, label in enumerate(labels)}
-    line = model.span_lines[side.value]
+    line = _line(model, side, chord_index)
     sign = 1.0 if side is WingSide.RIGHT else -1.0
     w = np.zeros((len(line) + 1, len(labels)))
     slope = np.zeros((len(line) + 1, len(labels)))
@@ -111,6 +129,8 @@ def wing_field(
     side: WingSide,
     stations_m: ArrayInput,
     quantity: WingQuantity = WingQuantity.DEFLECTION,
+    *,
+    chord_index: int | None = None,
 ) -> FloatArray:
     """Matrix reading ``quantity`` at span stations of one wing from the DOF vector.
 
@@ -124,6 +144,9 @@ def wing_field(
         Distances from the wing root (m), each in ``[0, semi_span]``.
     quantity : WingQuantity
         Deflection (m), slope (rad) or curvature (1/m).
+    chord_index : int, optional
+        Plate wings: read along chord station ``chord_index`` (0 = leading edge) instead of
+        the mid-chord line.
 
     Returns
     -------
@@ -137,7 +160,7 @@ def wing_field(
             f"stations_m: expected distances from the root in [0, {span}] m, "
             f"got {stations.min():.6g} .. {stations.max():.6g} m"
         )
-    w, slope = _node_rows(model, side)
+    w, slope = _node_rows(model, side, chord_index)
     if quantity is WingQuantity.CURVATURE:
         return _curvature_rows(nodes, slope, stations)
     element = np.clip(np.searchsorted(nodes, stations, side="right") - 1, 0, nodes.size - 2)
