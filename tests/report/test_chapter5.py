@@ -28,3 +28,33 @@ def test_gust_case(chapter: object) -> None:
     gust = next(v for v in chapter.metrics["validation"] if v["kind"] == "gust")  # type: ignore[attr-defined]
     assert gust["fit_percent"]["z"] > 95.0
     assert gust["fit_percent"]["rx"] is None  # a uniform gust does not roll the aircraft
+
+
+def test_static_cases_are_rebuilt_from_the_patches(chapter: object) -> None:
+    static = chapter.metrics["static_cases"]  # type: ignore[attr-defined]
+    assert set(static) == {"fuselage fixed, 50 N / 75 N", "elastic supports, 50 N / 100 N"}
+    for case in static.values():
+        for wing in ("right", "left"):
+            assert case[wing]["max_error_relative"] < 1e-2
+    elastic = static["elastic supports, 50 N / 100 N"]
+    # More load on the left wing rolls the aircraft: the roots move, which patches cannot see.
+    assert elastic["left"]["root_slope_rad"] == -elastic["right"]["root_slope_rad"] != 0.0
+
+
+def test_inputs_comparison_and_lead_cost(chapter: object) -> None:
+    metrics = chapter.metrics  # type: ignore[attr-defined]
+    rows = metrics["inputs_voltages_vs_rebuilt_deflections"]
+    assert {row["case"] for row in rows} == {
+        "light turbulence",
+        "moderate turbulence",
+        "1-cos gust, H = 20 m (CS 25.341)",
+    }
+    for row in rows:
+        # The same information either way: both predictors fit every moved DOF above 90 %.
+        assert min(row["voltages"].values()) > 90.0
+        assert min(row["rebuilt_deflections"].values()) > 90.0
+    leads = [row["lead_s"] for row in metrics["lead_time_cost_moderate_turbulence"]]
+    assert leads[0] == 0.0
+    assert leads[-1] > 0.0
+    captions = [caption for caption, _, _ in chapter.tables]  # type: ignore[attr-defined]
+    assert any(caption.startswith("Predictor inputs") for caption in captions)

@@ -1,0 +1,131 @@
+"""Thesis Chapter 5's static cases: both wings' deflection rebuilt from 30 patches each.
+
+The thesis loads the wings of its aircraft model (forces on the bottom faces) and compares the
+"measured" (FE) deflection with the one rebuilt from the patches (Figs. 49-52):
+
+- fuselage fixed: 50 N on the right wing, 75 N on the left;
+- fuselage on the elastic supports: 50 N on the right wing, 100 N on the left.
+
+Here each force is spread uniformly along its wing (consistent nodal loads), the FE model is
+solved statically, the patch voltages are read from its slopes
+(:func:`fusevib.sensing.piezo.wing_patch_voltages`, the ideal open-circuit voltages right after
+the load is applied: PVDF behind an amplifier forgets a held strain, see Chapter 4) and the
+deflection is rebuilt with the ``curvature`` method. With the fuselage fixed the wings are
+cantilevers (``boundary = cantilever``). On the elastic supports the fuselage heaves and rolls
+under the loads; the patches see only the wings' curvature, so the deflection is rebuilt
+relative to each wing's root tangent (``root-frame``) and compared with the FE deflection in
+the same frame; the rigid motion they cannot see is reported next to it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
+
+from fusevib.io.tables import write_columns_csv
+from fusevib.report import plots
+from fusevib.report.chapter2 import ChapterResult
+from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
+from fusevib.sensing.reconstruction import Boundary, reconstruct
+from fusevib.structure.aircraft import SupportKind, default_aircraft
+from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft
+from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
+
+WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
+CASES = (
+    ("fuselage fixed, 50 N / 75 N", SupportKind.FIXED, 50.0, 75.0, "ch5_static_fixed"),
+    ("elastic supports, 50 N / 100 N", SupportKind.ELASTIC, 50.0, 100.0, "ch5_static_elastic"),
+)
+
+
+def _uniform_load(aircraft: AircraftModel, side: str, total_n: float) -> np.ndarray:
+    """Consistent nodal loads of ``total_n`` spread uniformly (upward) along one beam wing."""
+    model = aircraft.structural
+    n, L = aircraft.config.wing.n_elements, aircraft.config.wing.semi_span
+    q, le = total_n / L, L / n
+    force = np.zeros(model.n_dof)
+    for k in range(1, n + 1):
+        force[model.dof_labels.index(f"{side}{k}.uz")] = q * le if k < n else q * le / 2
+    # End moment of the last element, about x; the left wing's span runs along -y.
+    sign = 1.0 if side == "R" else -1.0
+    force[model.dof_labels.index(f"{side}{n}.rx")] = -sign * q * le**2 / 12
+    return force
+
+
+def _static_solve(aircraft: AircraftModel, force: np.ndarray) -> np.ndarray:
+    """``K x = f``; an unrestrained fore-aft rigid mode (elastic supports), unloaded, is held."""
+    model = aircraft.structural
+    keep = np.array([label != "F.ux" for label in model.dof_labels])
+    K = scipy.sparse.csc_array(model.K)[keep][:, keep]
+    x = np.zeros(model.n_dof)
+    x[keep] = scipy.sparse.linalg.spsolve(scipy.sparse.csc_array(K), force[keep])
+    return x
+
+
+def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict[str, Any]]:
+    """The two cases of the module docstring: figures, data and errors."""
+    metrics: dict[str, dict[str, Any]] = {}
+    base = default_aircraft()
+    for title, kind, right_n, left_n, stem in CASES:
+        config = dataclasses.replace(base, supports=dataclasses.replace(base.supports, kind=kind))
+        aircraft = build_aircraft(config)
+        layout = PatchLayout.uniform(
+            0.0, config.wing.semi_span, config.wing.n_elements, h_b=WING_SKIN_M
+        )
+        x = layout.boundaries
+        # Forces on the bottom faces, pushing up, as in the thesis.
+        force = _uniform_load(aircraft, "R", right_n) + _uniform_load(aircraft, "L", left_n)
+        displacement = _static_solve(aircraft, force)
+        boundary = Boundary.CANTILEVER if kind is SupportKind.FIXED else Boundary.ROOT_FRAME
+        case: dict[str, Any] = {"loads_n": {"right": right_n, "left": left_n}}
+        curves = []
+        columns = [x]
+        header = ["y_m"]
+        for side, label in ((WingSide.RIGHT, "right"), (WingSide.LEFT, "left")):
+            w = wing_field(aircraft, side, x, WingQuantity.DEFLECTION) @ displacement
+            root_w = float((wing_field(aircraft, side, [0.0]) @ displacement)[0])
+            root_slope = float(
+                (wing_field(aircraft, side, [0.0], WingQuantity.SLOPE) @ displacement)[0]
+            )
+            relative = w - root_w - root_slope * x  # in the root frame
+            voltages = wing_patch_voltages(aircraft, side, layout) @ displacement
+            rebuilt = reconstruct(voltages[None, :], layout, boundary=boundary).deflection[0]
+            scale = float(np.max(np.abs(relative)))
+            case[label] = {
+                "fe_tip_deflection_m": float(w[-1]),
+                "fe_tip_deflection_root_frame_m": float(relative[-1]),
+                "rebuilt_tip_deflection_m": float(rebuilt[-1]),
+                "max_error_relative": float(np.max(np.abs(rebuilt - relative)) / scale),
+                "root_deflection_m": root_w,
+                "root_slope_rad": root_slope,
+            }
+            curves += [
+                (f"{label} wing, FE (mm)", relative * 1e3, "-"),
+                (f"{label} wing, rebuilt from 30 patches (mm)", rebuilt * 1e3, "--"),
+            ]
+            columns += [w, relative, rebuilt]
+            header += [f"{label}_w_fe_m", f"{label}_w_fe_root_frame_m", f"{label}_w_rebuilt_m"]
+        frame = "" if kind is SupportKind.FIXED else ", relative to each root tangent"
+        fig = plots.time_comparison(
+            x,
+            curves,
+            title=f"Static wing deflection, {title}{frame}",
+            ylabel="mm",
+            xlabel="distance from the wing root (m)",
+        )
+        result.figures.append(
+            (
+                f"{stem}.png",
+                f"Both wings' deflection, {title}: FE model and rebuilt from 30 patches per wing "
+                "(thesis Figs. 49-52).",
+                plots.save_png(fig, figures_dir / f"{stem}.png"),
+            )
+        )
+        write_columns_csv(figures_dir / f"{stem}.csv", header, np.column_stack(columns))
+        metrics[title] = case
+    return metrics
