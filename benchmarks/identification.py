@@ -223,7 +223,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", default="1,2,3", help="comma-separated case numbers")
     parser.add_argument("--skip", default="", help="tools to skip: sippy,nfoursid")
+    parser.add_argument("--record", action="store_true", help="store the table for the report")
     args = parser.parse_args()
+    table: list[list[str]] = []
     skip = set(filter(None, args.skip.split(",")))
     builders = {
         "1": three_dof_case,
@@ -254,17 +256,35 @@ def main() -> None:
         for tool, label, seconds, result, note in rows:
             fit = validation_fit(case, result) if result is not None else float("nan")
             fit_text = note or ("unstable" if np.isnan(fit) else f"{fit:.2f}")
-            print(
-                f"| {case.name} | {tool} | {label} | {seconds:.2f} | {seconds / base_seconds:.1f} | {fit_text} |",
-                flush=True,
-            )
+            cells = [
+                case.name,
+                tool,
+                label,
+                f"{seconds:.2f}",
+                f"{seconds / base_seconds:.1f}",
+                fit_text,
+            ]
+            table.append(cells)
+            print("| " + " | ".join(cells) + " |", flush=True)
         if key == "3":
             sippy = [r for r in rows if r[0] == "SIPPY N4SID" and r[1].startswith("default")]
             for suffix in (".csv", ".mat"):
                 seconds = cli_seconds(case, suffix)
                 ratio = f"SIPPY N4SID / this = {sippy[0][2] / seconds:.1f}" if sippy else ""
                 tool = f"`fusevib identify` command, whole, {suffix} data"
-                print(f"| {case.name} | {tool} | auto | {seconds:.2f} | {ratio} | |", flush=True)
+                cells = [case.name, tool, "auto", f"{seconds:.2f}", ratio, ""]
+                table.append(cells)
+                print("| " + " | ".join(cells) + " |", flush=True)
+    if args.record:
+        from _record import record
+
+        record(
+            "identification",
+            "Subspace identification: fusevib vs SIPPY and nfoursid (20,000 samples, 40 dB SNR, "
+            "validation fit on a separate realisation)",
+            ["case", "tool", "horizon", "time (s)", "time / fusevib", "validation fit (%)"],
+            table,
+        )
 
 
 if __name__ == "__main__":

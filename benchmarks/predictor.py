@@ -53,7 +53,13 @@ def best_of(call, repeats: int = 3) -> float:  # type: ignore[no-untyped-def]
 
 
 def main() -> None:
+    import argparse
+
     import control
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--record", action="store_true", help="store the table for the report")
+    args = parser.parse_args()
 
     rng = np.random.default_rng(0)
     model = random_model(rng)
@@ -84,18 +90,31 @@ def main() -> None:
     print(f"60 sensors -> 6 outputs, order {ORDER}, {N_SAMPLES} samples; one run, best of 3")
     print("| what | samples/s | time / fusevib batch time |")
     print("|---|---|---|")
+    table = []
     for name, seconds in (
         ("fusevib `predict` (batch)", batch),
         ("plain per-sample numpy loop", loop),
         ("scipy.signal.dlsim", dlsim),
         ("python-control forced_response", forced),
     ):
-        print(f"| {name} | {N_SAMPLES / seconds:,.0f} | {seconds / batch:.1f} |")
-    print(
+        table.append([name, f"{N_SAMPLES / seconds:,.0f}", f"{seconds / batch:.1f}"])
+        print("| " + " | ".join(table[-1]) + " |")
+    stream = (
         f"streaming `step`: median {np.median(latencies) / 1000:.1f} us, 99th percentile "
         f"{np.percentile(latencies, 99) / 1000:.1f} us per sample "
         f"({1e9 / np.median(latencies):,.0f} samples/s); stream vs batch max difference {agreement:.1e}"
     )
+    print(stream)
+    if args.record:
+        from _record import record
+
+        record(
+            "predictor",
+            f"Predictor throughput: 60 sensors -> 6 outputs, order {ORDER}, {N_SAMPLES} samples",
+            ["what", "samples/s", "time / fusevib batch time"],
+            table,
+            stream,
+        )
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ def aircraft_system(n_elements: int = 30) -> object:
     )
 
 
-def part_simulation(n_realisations: int) -> None:
+def part_simulation(n_realisations: int) -> list[list[str]]:
     system = aircraft_system()
     t = np.arange(0.0, DURATION_S + DT_S / 2, DT_S)
     rng = np.random.default_rng(2026)
@@ -95,6 +95,7 @@ def part_simulation(n_realisations: int) -> None:
     print(
         f"{'method':<26}{'total (s)':>11}{'per record (ms)':>17}{'x fusevib':>11}{'max diff':>11}"
     )
+    table = []
     for name, (elapsed, outputs) in results.items():
         scale = max(float(np.max(np.abs(y))) for y in reference[1])
         diff = max(float(np.max(np.abs(a - b))) for a, b in zip(outputs, reference[1], strict=True))
@@ -102,15 +103,26 @@ def part_simulation(n_realisations: int) -> None:
             f"{name:<26}{elapsed:>11.2f}{1e3 * elapsed / n_realisations:>17.1f}"
             f"{elapsed / reference[0]:>11.1f}{diff / scale:>11.1e}"
         )
+        table.append(
+            [
+                name,
+                f"{elapsed:.2f}",
+                f"{1e3 * elapsed / n_realisations:.0f}",
+                f"{elapsed / reference[0]:.1f}",
+                f"{diff / scale:.1e}",
+            ]
+        )
     print("(max diff: largest difference from fusevib's response, relative to its peak)\n")
+    return table
 
 
-def part_scaling(sizes: list[int]) -> None:
+def part_scaling(sizes: list[int]) -> list[list[str]]:
     print("Part 2: FE aircraft build and 40-mode eigen-solve vs model size")
     print(
         f"{'elements/wing':>14}{'DOF':>8}{'build (s)':>11}{'eigsh 40 (s)':>14}"
         f"{'dense eigh (s)':>16}{'x sparse':>10}"
     )
+    rows: list[list[str]] = []
     for n in sizes:
         base = default_aircraft()
         config = dataclasses.replace(base, wing=dataclasses.replace(base.wing, n_elements=n))
@@ -133,15 +145,31 @@ def part_scaling(sizes: list[int]) -> None:
             assert np.all(gap < 1e-3 + 1e-7 * dense_hz), f"eigensolvers disagree by {gap.max()} Hz"
             dense_text, ratio_text = f"{full:.3f}", f"{full / solve:.1f}"
         print(f"{n:>14}{n_dof:>8}{build:>11.3f}{solve:>14.3f}{dense_text:>16}{ratio_text:>10}")
+        rows.append([str(n), str(n_dof), f"{build:.3f}", f"{solve:.3f}", dense_text, ratio_text])
+    return rows
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="10 realisations, smaller models")
+    parser.add_argument("--record", action="store_true", help="store the tables for the report")
     args = parser.parse_args()
     warnings.simplefilter("error", RuntimeWarning)
-    part_simulation(10 if args.quick else 100)
-    part_scaling([10, 30, 100] if args.quick else [10, 30, 100, 300, 1000, 3000])
+    simulation = part_simulation(10 if args.quick else 100)
+    scaling = part_scaling([10, 30, 100] if args.quick else [10, 30, 100, 300, 1000, 3000])
+    if args.record:
+        from _record import record
+
+        record(
+            "simulation",
+            f"Simulation: the {N_MODES}-mode FE aircraft, {DURATION_S:g} s at {1 / DT_S:g} Hz, "
+            "seeded random force records, on the same continuous state space",
+            ["method", "total (s)", "per record (ms)", "time / fusevib", "max diff / peak"],
+            simulation,
+            "FE build and 40-mode eigen-solve vs size (elements per wing, DOF, build s, sparse "
+            "40 modes s, dense eigh s, dense / sparse): "
+            + "; ".join(", ".join(row) for row in scaling),
+        )
 
 
 if __name__ == "__main__":

@@ -39,7 +39,9 @@ class OrderCriterion(enum.Enum):
     #: Canonical correlations above the noise floor (fast; one realisation).
     SINGULAR_VALUES = "singular-values"
     #: The smallest order whose simulation fit on held-out data is within
-    #: ``VALIDATION_TOLERANCE_PERCENT`` of the best order's (one realisation per order).
+    #: ``VALIDATION_TOLERANCE_PERCENT`` of the best order's. Every order up to
+    #: ``EXHAUSTIVE_ORDERS`` is tried, then a grid up to ``max_order``, refined between the last
+    #: grid orders below and at the first one within tolerance (one realisation per order).
     VALIDATION = "validation"
 
 
@@ -48,6 +50,16 @@ class OrderCriterion(enum.Enum):
 VALIDATION_TOLERANCE_PERCENT = 0.5
 #: Share of a single record held out for ``OrderCriterion.VALIDATION``.
 HOLDOUT_FRACTION = 0.25
+#: Orders tried one by one under ``OrderCriterion.VALIDATION``; above, a grid growing by 25 %.
+EXHAUSTIVE_ORDERS = 12
+
+
+def _order_grid(largest: int) -> list[int]:
+    """Every order to ``EXHAUSTIVE_ORDERS``, then steps growing by a quarter, ending at ``largest``."""
+    grid = list(range(1, min(largest, EXHAUSTIVE_ORDERS) + 1))
+    while grid[-1] < largest:
+        grid.append(min(largest, max(grid[-1] + 1, round(grid[-1] * 1.25))))
+    return grid
 
 
 def _enum(value: Any, kind: type[enum.Enum], name: str) -> Any:
@@ -283,7 +295,8 @@ class SubspaceID:
         train, held_u, held_y = _split(data)
         projection = self._project(train, method, past, future, largest)
         fits: dict[int, float] = {}
-        for candidate in range(1, largest + 1):
+
+        def evaluate(candidate: int) -> None:
             with warnings.catch_warnings():  # candidates are exploratory; the chosen one warns
                 warnings.simplefilter("ignore", StabilityWarning)
                 est = realise(
@@ -299,9 +312,20 @@ class SubspaceID:
             x0 = estimate_initial_state(model, held_u, held_y)
             y_hat, _ = simulate_model(model, held_u, x0)
             fits[candidate] = float(np.mean(fit_percent(held_y, y_hat)))
-        best = max(fits.values())
-        chosen = min(k for k, v in fits.items() if v >= best - VALIDATION_TOLERANCE_PERCENT)
-        return chosen, fits
+
+        def smallest_good() -> int:
+            best = max(fits.values())
+            return min(k for k, v in fits.items() if v >= best - VALIDATION_TOLERANCE_PERCENT)
+
+        grid = _order_grid(largest)
+        for candidate in grid:
+            evaluate(candidate)
+        # Refine between the grid order below the first good one and that one.
+        first = smallest_good()
+        below = max((k for k in grid if k < first), default=first)
+        for candidate in range(below + 1, first):
+            evaluate(candidate)
+        return smallest_good(), dict(sorted(fits.items()))
 
     # ----------------------------------------------------------------- use
     def _fitted(self) -> StateSpaceModel:

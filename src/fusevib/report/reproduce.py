@@ -20,6 +20,7 @@ from fusevib import __version__
 from fusevib.core.exceptions import StageError, ValidationError
 from fusevib.io.atomic import atomic_write_text
 from fusevib.report import html
+from fusevib.report.benchmarks import section as benchmark_section
 from fusevib.report.chapter2 import ChapterResult, run_chapter2
 from fusevib.report.chapter3 import run_chapter3
 from fusevib.report.chapter4 import run_chapter4
@@ -157,15 +158,17 @@ def run_reproduce(
             ),
             _section(
                 "Chapter 4: PVDF patches and the rebuilt deflection",
-                "Patch voltages from the exact slopes of closed-form beams; the deflection rebuilt "
-                "from them by fusevib (slope changes) and by the thesis's Eqs. 4.6-4.7.",
+                "Patch voltages from closed-form beams, a harmonic cantilever and the FE wing; "
+                "the deflection rebuilt from them by fusevib's curvature and modal methods and "
+                "by the thesis's Eqs. 4.6-4.7, side by side, with their error by patch count.",
                 ch4,
             ),
             _section(
                 "Chapter 5 and beyond: the fuselage predicted from 60 wing patches",
-                "The FE aircraft in turbulence and a 1-cos gust; 30 PVDF patches per wing with a "
-                "high-pass charge amplifier and noise; a predictor fitted on one turbulence record "
-                "and validated on records it never saw.",
+                "The thesis's static wing cases; then the FE aircraft in turbulence and a 1-cos "
+                "gust, 30 PVDF patches per wing with a high-pass charge amplifier and noise, and "
+                "a predictor fitted on one turbulence record and validated on records it never "
+                "saw, with its inputs, lead time and design alternatives compared.",
                 ch5,
             ),
             _section(
@@ -174,6 +177,7 @@ def run_reproduce(
                 "analytic spectra; the inputs of the turbulence validation of the predictor.",
                 disturbances,
             ),
+            benchmark_section(),
         ]
         document = html.page(
             "fusevib: reproducing 'Prediction of aircraft fuselage vibration'",
