@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import warnings
 
 import numpy as np
@@ -208,6 +209,6 @@ def test_validation_order_grid_is_exhaustive_then_geometric() -> None:
     assert grid[:EXHAUSTIVE_ORDERS] == list(range(1, EXHAUSTIVE_ORDERS + 1))
     assert grid[-1] == 40
     tail = grid[EXHAUSTIVE_ORDERS - 1 : -1]  # from the last exhaustive order, before the clamp
-    steps = [b / a for a, b in zip(tail[:-1], tail[1:], strict=True)]
+    steps = [b / a for a, b in itertools.pairwise(tail)]
     assert all(1.2 <= r <= 1.3 for r in steps)
     assert _order_grid(5) == [1, 2, 3, 4, 5]
