@@ -155,7 +155,7 @@ def run_chapter5(
     records["sine 10 N, 10 Hz (thesis Ch. 3)"] = ("sine", *fly(sine_forces, 9))
     _, train_v, train_f = records["training: moderate turbulence"]
     index = [FUSELAGE_DOFS.index(d) for d in ("F.uz", "F.rx", "F.ry")]
-    max_order = 12 if quick else 24  # the sensors see about a dozen modes below 25 Hz
+    max_order = 12 if quick else 24  # vertical gusts excite five modes below 25 Hz (10 states)
     with warnings.catch_warnings():  # candidates of the automatic order may reflect a pole
         warnings.simplefilter("ignore", StabilityWarning)
         predictor = FuselagePredictor(
