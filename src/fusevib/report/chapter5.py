@@ -346,7 +346,14 @@ def run_chapter5(
         "strain, so a step's static part is invisible to the patches while the fuselage keeps "
         "its offset; and turbulence loads the wing only as w + p y (two spatial shapes), so a "
         "predictor fitted on turbulence has not seen loads concentrated at points.",
-        *_variant_notes(variants, predictor.order_),
+        *_variant_notes(
+            variants,
+            predictor.order_,
+            next(
+                (v["voltages"] for v in comparison if v["case"] == "moderate turbulence"),
+                None,
+            ),
+        ),
         _input_note(comparison),
         "Lead time (predicting t + lead, to cover an actuator's latency), fit on moderate "
         "turbulence: "
@@ -373,20 +380,17 @@ def run_chapter5(
 
 def _input_note(comparison: list[dict[str, Any]]) -> str:
     """The recommendation on the predictor's inputs, with the numbers behind it."""
-    worst = {
-        label: min(v for row in comparison for v in row[label].values())
-        for label in ("voltages", "rebuilt_deflections")
-    }
-    verdict = (
-        "no better"
-        if worst["rebuilt_deflections"] <= worst["voltages"] + 0.5
-        else "a little better"
-    )
+    differences = [
+        row["rebuilt_deflections"][dof] - value
+        for row in comparison
+        for dof, value in row["voltages"].items()
+    ]
     return (
         "Inputs: the rebuilt deflections are a fixed linear map of the voltages (running sums "
         "along each wing), so they carry the same information. Identified from them, the "
-        f"predictor's worst fit on the validation records is {worst['rebuilt_deflections']:.1f} %, "
-        f"against {worst['voltages']:.1f} % from the voltages: {verdict}. Recommended: the "
+        "predictor's fits differ from the voltage-fed predictor's by "
+        f"{min(differences):+.2f} to {max(differences):+.2f} percentage points over the "
+        "validation records and DOF (table above): no consistent gain. Recommended: the "
         "voltages. They need no reconstruction on board and no boundary assumption, and each "
         "channel keeps its own noise, where the running sums correlate it along the span; "
         "rebuilt deflections are for people to look at."
@@ -455,8 +459,13 @@ def _variants(
     return out
 
 
-def _variant_notes(variants: dict[str, Any], order: int) -> list[str]:
-    """Notes on the design alternatives, from their computed numbers (none in --quick)."""
+def _variant_notes(
+    variants: dict[str, Any], order: int, base: dict[str, float] | None = None
+) -> list[str]:
+    """Notes on the design alternatives, from their computed numbers (none in --quick).
+
+    ``base`` is the chosen predictor's fit on moderate turbulence, for comparison.
+    """
     if not variants:
         return [
             f"The predictor's order ({order}) is chosen by held-out simulation fit. The full run "
@@ -472,17 +481,22 @@ def _variant_notes(variants: dict[str, Any], order: int) -> list[str]:
         variants["trained_with_point_forces"],
         variants["high_pass_tau_2_s"],
     )
+    reference = f" (order {order}: {fits(base)})" if base else ""
+    change = (
+        max(abs(fast["moderate_turbulence_fit_percent"][k] - v) for k, v in base.items())
+        if base
+        else float("nan")
+    )
     return [
         f"The predictor's order ({order}) is chosen by held-out simulation fit. The "
         f"singular-value criterion picks order {sv['order']}, which on moderate turbulence "
-        f"validates at {fits(sv['moderate_turbulence_fit_percent'])}.",
+        f"validates at {fits(sv['moderate_turbulence_fit_percent'])}{reference}.",
         "Trained on turbulence plus random forces at the ten load points (order "
         f"{mixed['order']}), the predictor validates at: "
         + "; ".join(f"{case}: {fits(values)}" for case, values in mixed["fit_percent"].items())
-        + ". Point loads are then seen in training; a step's static part stays invisible "
-        "behind the high-pass.",
-        "The charge amplifier's high-pass matters for roll: the soft roll mode of the elastic "
-        "foundation (1.6 Hz) carries slow motion the patches see only through the wing "
-        f"curvature. With tau = 2 s instead of {TAU_S:g} s the moderate-turbulence fits are "
-        f"{fits(fast['moderate_turbulence_fit_percent'])}.",
+        + ". Seeing point loads in training helps the sine and costs some turbulence accuracy; "
+        "a step's static part stays invisible behind the high-pass.",
+        f"A faster high-pass (tau = 2 s instead of {TAU_S:g} s) changes the moderate-turbulence "
+        f"fits by at most {change:.1f} percentage points ({fits(fast['moderate_turbulence_fit_percent'])}): "
+        "a linear high-pass on the inputs is dynamics the identified model can absorb.",
     ]
