@@ -26,13 +26,19 @@ RESULTS = (
 
 
 def record(
-    name: str, title: str, header: list[str], rows: list[list[str]], notes: str = ""
+    name: str,
+    title: str,
+    header: list[str],
+    rows: list[list[str]],
+    notes: str = "",
+    *,
+    name_of_script: str | None = None,
 ) -> None:
-    """Store one benchmark's table under ``name`` (replacing its previous run)."""
+    """Store one benchmark table under ``name`` (replacing its previous run)."""
     data = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
     data[name] = {
         "title": title,
-        "command": f"python benchmarks/{name}.py --record",
+        "command": f"python benchmarks/{name_of_script or name}.py --record",
         "date": datetime.date.today().isoformat(),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}",
         "header": header,

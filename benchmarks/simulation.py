@@ -166,9 +166,21 @@ def main() -> None:
             "seeded random force records, on the same continuous state space",
             ["method", "total (s)", "per record (ms)", "time / fusevib", "max diff / peak"],
             simulation,
-            "FE build and 40-mode eigen-solve vs size (elements per wing, DOF, build s, sparse "
-            "40 modes s, dense eigh s, dense / sparse): "
-            + "; ".join(", ".join(row) for row in scaling),
+        )
+        record(
+            "simulation_scaling",
+            "FE aircraft build and 40-mode sparse eigen-solve vs model size, next to a dense "
+            "scipy.linalg.eigh of the same matrices",
+            [
+                "elements per wing",
+                "DOF",
+                "build (s)",
+                "sparse 40 modes (s)",
+                "dense eigh (s)",
+                "dense / sparse",
+            ],
+            scaling,
+            name_of_script="simulation",
         )
 
 

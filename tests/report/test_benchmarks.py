@@ -7,7 +7,7 @@ from fusevib.report.benchmarks import recorded, section
 
 def test_recorded_benchmarks_are_shipped_and_rendered() -> None:
     data = recorded()
-    assert {"identification", "simulation", "predictor"} <= set(data)
+    assert {"identification", "simulation", "simulation_scaling", "predictor"} <= set(data)
     for entry in data.values():
         assert entry["command"].startswith("python benchmarks/")
         assert all(len(row) == len(entry["header"]) for row in entry["rows"])

@@ -14,7 +14,7 @@ from typing import Any
 
 from fusevib.report import html
 
-ORDER = ("identification", "simulation", "predictor")
+ORDER = ("identification", "simulation", "simulation_scaling", "predictor")
 
 
 def recorded() -> dict[str, Any]:

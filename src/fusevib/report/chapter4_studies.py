@@ -41,12 +41,14 @@ WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
 
 @dataclass(frozen=True)
 class StaticCase:
-    """A closed-form static beam: ``shape(x) -> (w, w')``, and its boundary conditions."""
+    """A closed-form static beam: ``shape(x) -> (w, w')``, its boundary conditions and the
+    substrate thickness the patches sit on (m)."""
 
     name: str
     length_m: float
     boundary: Boundary
     shape: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+    substrate_m: float
 
 
 def _static_cases(EI: float) -> list[StaticCase]:
@@ -69,9 +71,11 @@ def _static_cases(EI: float) -> list[StaticCase]:
         return w, slope * np.where(x <= Lb / 2, 1.0, -1.0)
 
     return [
-        StaticCase("cantilever, tip load", L, Boundary.CANTILEVER, tip),
-        StaticCase("cantilever, uniform load", L, Boundary.CANTILEVER, uniform),
-        StaticCase("clamped-clamped, mid-span load", Lb, Boundary.CLAMPED_CLAMPED, clamped),
+        StaticCase("cantilever, tip load", L, Boundary.CANTILEVER, tip, WING_SKIN_M),
+        StaticCase("cantilever, uniform load", L, Boundary.CANTILEVER, uniform, WING_SKIN_M),
+        StaticCase(
+            "clamped-clamped, mid-span load", Lb, Boundary.CLAMPED_CLAMPED, clamped, STEEL_SIDE_M
+        ),
     ]
 
 
@@ -84,7 +88,7 @@ def convergence_table(EI: float) -> list[dict[str, object]]:
     rows: list[dict[str, object]] = []
     for case in _static_cases(EI):
         for n in PATCH_COUNTS:
-            layout = PatchLayout.uniform(0.0, case.length_m, n, h_b=WING_SKIN_M)
+            layout = PatchLayout.uniform(0.0, case.length_m, n, h_b=case.substrate_m)
             w, slope = case.shape(layout.boundaries)
             voltages = patch_voltages(slope[None, :], layout)
             # Modes: at most MODAL_MODES and half the patches (an exact fit of as many modes
