@@ -22,11 +22,13 @@ import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
+
+_E = TypeVar("_E", bound=enum.Enum)
 
 
 class SupportKind(enum.Enum):
@@ -350,6 +352,16 @@ def _check_keys(
             )
 
 
+def _choice(kind: type[_E], value: Any, where: str) -> _E:
+    """``value`` as a member of the string enum ``kind``, or an error listing the choices."""
+    try:
+        return kind(value)
+    except ValueError:
+        choices = [f'"{member.value}"' for member in kind]
+        listed = ", ".join(choices[:-1]) + f" or {choices[-1]}" if len(choices) > 1 else choices[0]
+        raise ValidationError(f"{where}: expected {listed}, got {value!r}") from None
+
+
 def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfig:
     """Build an :class:`AircraftConfig` from TOML text; keys left out take the defaults."""
     try:
@@ -387,13 +399,9 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
         raise ValidationError(
             f"{locate.where('wing.n_elements')}: expected a positive integer, got {n_raw!r}"
         )
-    structure_raw = wing.get("structure", d_wing["structure"])
-    try:
-        structure = WingStructure(structure_raw)
-    except ValueError:
-        raise ValidationError(
-            f'{locate.where("wing.structure")}: expected "beam" or "plate", got {structure_raw!r}'
-        ) from None
+    structure = _choice(
+        WingStructure, wing.get("structure", d_wing["structure"]), locate.where("wing.structure")
+    )
     across = wing.get("chordwise_elements", d_wing["chordwise_elements"])
     if isinstance(across, bool) or not isinstance(across, int) or across < 4:
         # pyfe3d's Quad4 has an hourglass mode that makes strips one element wide far too
@@ -471,13 +479,7 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
     sup = table("supports")
     _check_keys(sup, "supports", locate)
     d_sup = defaults["supports"]
-    kind_raw = sup.get("kind", d_sup["kind"])
-    try:
-        kind = SupportKind(kind_raw)
-    except ValueError:
-        raise ValidationError(
-            f'{locate.where("supports.kind")}: expected "fixed", "elastic" or "free", got {kind_raw!r}'
-        ) from None
+    kind = _choice(SupportKind, sup.get("kind", d_sup["kind"]), locate.where("supports.kind"))
     supports = SupportsConfig(
         kind=kind,
         top_face_stiffness=value(
