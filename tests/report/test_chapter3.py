@@ -30,4 +30,10 @@ def test_identified_model_validates_on_the_thesis_cases(chapter: object) -> None
 
 def test_figures_are_written(chapter: object, tmp_path: Path) -> None:
     names = [name for name, _, _ in chapter.figures]  # type: ignore[attr-defined]
-    assert names == ["ch3_step.png", "ch3_sine.png", "ch3_frf.png", "ch3_identified.png"]
+    assert names == [
+        "ch3_mode_shapes.png",
+        "ch3_step.png",
+        "ch3_sine.png",
+        "ch3_frf.png",
+        "ch3_identified.png",
+    ]

@@ -34,7 +34,7 @@ from fusevib.analysis.aircraft_response import (
     load_nodes,
 )
 from fusevib.analysis.frequency import frf_state_space
-from fusevib.analysis.modal import modal_analysis
+from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
@@ -43,7 +43,13 @@ from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter2 import ChapterResult
 from fusevib.structure.aircraft import default_aircraft
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, describe_modes
+from fusevib.structure.fe.aircraft_model import (
+    FUSELAGE_DOFS,
+    AircraftModel,
+    build_aircraft,
+    describe_modes,
+)
+from fusevib.structure.fe.wing_fields import WingSide, wing_field
 
 EXCITED = ("F.uz", "F.rx", "F.ry")
 NOT_EXCITED = ("F.ux", "F.uy", "F.rz")
@@ -64,6 +70,7 @@ def run_chapter3(
     model = aircraft.structural
     modal = modal_analysis(model, n_modes=N_MODES)
     names = describe_modes(aircraft, modal.mode_shapes, modal.natural_frequencies_hz)
+    _mode_shape_figure(result, figures_dir, aircraft, modal, names)
     system = aircraft_state_space(aircraft, n_modes=N_MODES)
     input_names = list(system.input_names)
     t = np.arange(0.0, DURATION_S, DT_S)
@@ -248,3 +255,51 @@ def run_chapter3(
         + ".",
     ]
     return result
+
+
+def _mode_shape_figure(
+    result: ChapterResult,
+    figures_dir: Path,
+    aircraft: AircraftModel,
+    modal: ModalResult,
+    names: tuple[str, ...],
+) -> None:
+    """Vertical deflection along the whole span (left tip to right tip) of the lowest modes that
+    move it, each scaled to a unit peak (thesis Table 3's mode shapes, for the FE aircraft)."""
+    config = aircraft.config
+    half, span = 0.5 * config.fuselage.width, config.wing.semi_span
+    stations = np.linspace(0.0, span, 41)
+    right = wing_field(aircraft, WingSide.RIGHT, stations) @ modal.mode_shapes
+    left = wing_field(aircraft, WingSide.LEFT, stations) @ modal.mode_shapes
+    y = np.concatenate([-(half + stations[::-1]), half + stations])
+    shapes = np.vstack([left[::-1], right])  # (n_points, n_modes), left tip first
+    peaks = np.max(np.abs(shapes), axis=0)
+    chosen = [r for r in range(shapes.shape[1]) if peaks[r] > 1e-6 * peaks.max()][:6]
+    curves = [
+        (
+            f"{modal.natural_frequencies_hz[r]:.2f} Hz: {names[r]}",
+            shapes[:, r] / shapes[np.argmax(np.abs(shapes[:, r])), r],
+            "-",
+        )
+        for r in chosen
+    ]
+    fig = plots.time_comparison(
+        y,
+        curves,
+        title="Mode shapes of the FE aircraft: vertical deflection along the span",
+        ylabel="w / peak",
+        xlabel="y (m), left tip to right tip",
+    )
+    result.figures.append(
+        (
+            "ch3_mode_shapes.png",
+            "The lowest modes that move the wings vertically, each scaled to a unit peak; the "
+            "flat part between the roots is the fuselage (rigid).",
+            plots.save_png(fig, figures_dir / "ch3_mode_shapes.png"),
+        )
+    )
+    write_columns_csv(
+        figures_dir / "ch3_mode_shapes.csv",
+        ["y_m", *(f"mode_{r + 1}_w" for r in chosen)],
+        np.column_stack([y, shapes[:, chosen]]),
+    )

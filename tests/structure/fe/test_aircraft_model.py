@@ -186,3 +186,14 @@ def test_free_aircraft_mass_and_inertia_are_the_sum_of_the_parts() -> None:
     assert rigid[5, 5] == pytest.approx(
         izz + second_moment + 2 * L * Ip * (1 - flap_share), rel=1e-9
     )
+
+
+def test_default_aircraft_modes_have_distinct_names() -> None:
+    """On its elastic supports every one of the lowest 14 modes gets its own description:
+    the wing modes coupled with fuselage motion say so, and are numbered by their nodes."""
+    aircraft = build_aircraft(default_aircraft())
+    modal = modal_analysis(aircraft.structural, n_modes=14)
+    names = describe_modes(aircraft, modal.mode_shapes, modal.natural_frequencies_hz)
+    assert len(set(names)) == len(names), names
+    assert "wing 2nd bending, antisymmetric, against fuselage roll (rx)" in names
+    assert "wing 1st bending, symmetric, against fuselage heave (z)" in names

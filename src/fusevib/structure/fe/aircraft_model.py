@@ -285,6 +285,12 @@ def _wing_fields(
     return energy, fields
 
 
+def _sign_changes(field: np.ndarray) -> int:
+    """Sign changes along a spanwise field, ignoring values below 5 % of its peak."""
+    significant = field[np.abs(field) > 0.05 * np.max(np.abs(field))]
+    return int(np.sum(np.diff(np.sign(significant)) != 0))
+
+
 def describe_modes(
     model: AircraftModel, modes: np.ndarray, frequencies_hz: np.ndarray
 ) -> tuple[str, ...]:
@@ -298,7 +304,8 @@ def describe_modes(
     ``ux`` and ``ry`` on both wings) and its order (one plus the sign changes along the span).
     A wing mode whose rigid part carries over ``COUPLED_SHARE`` of the kinetic energy adds the
     fuselage motion it is coupled with, and whether the wings flex with it or against it
-    ("wing 1st bending, symmetric, against fuselage heave (z)").
+    ("wing 1st bending, symmetric, against fuselage heave (z)"); its order is then the number
+    of nodal points of the whole motion along the wing (at least one).
     """
     labels = model.structural.dof_labels
     M = model.structural.M
@@ -329,11 +336,7 @@ def describe_modes(
         wing_dof = max(by_dof, key=lambda k: by_dof[k])
         right, left = fields["R"][wing_dof], fields["L"][wing_dof]
         symmetry = "symmetric" if float(right @ left) >= 0.0 else "antisymmetric"
-        field = right if np.max(np.abs(right)) >= np.max(np.abs(left)) else left
-        significant = field[np.abs(field) > 0.05 * np.max(np.abs(field))]
-        order = 1 + int(np.sum(np.diff(np.sign(significant)) != 0))
-        ordinal = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
-        phrase = f"wing {ordinal} {_WING_WORDS[wing_dof]}, {symmetry}"
+        coupling = ""
         if R.shape[1]:
             moved = R @ fus
             rigid_share = float(moved @ (M @ moved)) / total
@@ -342,7 +345,17 @@ def describe_modes(
                 # (the elastic and rigid parts' mass-weighted product positive) or against it.
                 dominant = DOF_NAMES[int(np.argmax(fus**2 * np.diag(rigid_mass)))]
                 sense = "with" if float(elastic @ (M @ moved)) >= 0.0 else "against"
-                phrase += f", {sense} fuselage {_FUSELAGE_WORDS[dominant]}"
+                coupling = f", {sense} fuselage {_FUSELAGE_WORDS[dominant]}"
+        if coupling:
+            # The root moves: count the nodes of the whole motion along the wing (the wing's
+            # own nodal points), at least one for the first mode of its kind.
+            total_fields = _wing_fields(model, phi, index)[1]
+            order = max(1, _sign_changes(total_fields["R"][wing_dof]))
+        else:
+            field = right if np.max(np.abs(right)) >= np.max(np.abs(left)) else left
+            order = 1 + _sign_changes(field)
+        ordinal = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
+        phrase = f"wing {ordinal} {_WING_WORDS[wing_dof]}, {symmetry}{coupling}"
         phrases.append(phrase)
     return tuple(phrases)
 
