@@ -7,11 +7,13 @@ traceback is shown (set ``FUSEVIB_DEBUG=1`` to see one).
 
 from __future__ import annotations
 
+import contextlib
 import enum
 import json
 import os
 import sys
 import warnings
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -1043,8 +1045,29 @@ def reproduce(
     from fusevib.report.reproduce import run_reproduce
 
     err = Console(stderr=True, highlight=False)
-    result = run_reproduce(out, quick=quick, progress=lambda line: err.print(line))
+    with stage_progress(err) as progress:
+        result = run_reproduce(out, quick=quick, progress=progress)
     err.print(f"report written to {result}")
+
+
+@contextlib.contextmanager
+def stage_progress(console: Console) -> Iterator[Callable[[str], None]]:
+    """A progress callback: a rich progress bar on a terminal, one line per stage otherwise."""
+    if not console.is_terminal:
+        yield lambda line: console.print(line)
+        return
+    from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        SpinnerColumn(),
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TimeElapsedColumn(),
+        console=console,
+    ) as bar:
+        task = bar.add_task("starting", total=None)
+        yield lambda line: bar.update(task, description=line)
+        bar.update(task, description="done", total=1, completed=1)
 
 
 def _one_line_warning(

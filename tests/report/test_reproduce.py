@@ -78,3 +78,22 @@ def test_existing_report_is_kept_when_a_rerun_fails(tmp_path, monkeypatch):
     assert main(["reproduce", "--quick", "--out", str(out)]) == 1
     assert (out / "metrics.json").read_text() == "{}"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+
+
+def test_progress_is_a_bar_on_a_terminal_and_lines_otherwise():
+    from rich.console import Console
+
+    from fusevib.cli import stage_progress
+
+    plain = io.StringIO()
+    with stage_progress(Console(file=plain, force_terminal=False)) as progress:
+        progress("chapter 2: modal analysis")
+    assert plain.getvalue() == "chapter 2: modal analysis\n"
+    terminal = io.StringIO()
+    with stage_progress(Console(file=terminal, force_terminal=True, width=80)) as progress:
+        progress("chapter 2: modal analysis")
+    drawn = terminal.getvalue()
+    assert "\u2501" in drawn  # a progress bar, drawn with terminal control sequences
+    assert "\x1b[" in drawn
+    assert drawn.rstrip().endswith("\x1b[?25h")  # the cursor is given back
+    assert "done" in drawn
