@@ -51,8 +51,8 @@ def test_harmonic_admittance_and_298_hz_shape(chapter: object) -> None:
 
 def test_fe_wing_and_the_high_pass(chapter: object, tmp_path: Path) -> None:
     errors = chapter.metrics["fe_wing_750n"]["max_error_relative"]  # type: ignore[attr-defined]
-    assert errors["fusevib curvature"] < 1e-2
-    assert errors["thesis Eqs. 4.6-4.7"] > 0.4
+    assert errors["curvature"] < 1e-2
+    assert errors["thesis"] > 0.4
     step = chapter.metrics["step_high_pass"]  # type: ignore[attr-defined]
     # First-order high-pass: the rebuilt deflection decays exactly as exp(-t / tau).
     assert step["decay_max_error_relative"] < 1e-12

@@ -32,11 +32,11 @@ def test_gust_case(chapter: object) -> None:
 
 def test_static_cases_are_rebuilt_from_the_patches(chapter: object) -> None:
     static = chapter.metrics["static_cases"]  # type: ignore[attr-defined]
-    assert set(static) == {"fuselage fixed, 50 N / 75 N", "elastic supports, 50 N / 100 N"}
+    assert set(static) == {"fixed_50n_75n", "elastic_50n_100n"}
     for case in static.values():
         for wing in ("right", "left"):
             assert case[wing]["max_error_relative"] < 1e-2
-    elastic = static["elastic supports, 50 N / 100 N"]
+    elastic = static["elastic_50n_100n"]
     # More load on the left wing rolls the aircraft: the roots move, which patches cannot see.
     assert elastic["left"]["root_slope_rad"] == -elastic["right"]["root_slope_rad"] != 0.0
 

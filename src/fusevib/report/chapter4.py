@@ -209,6 +209,8 @@ def studies(result: ChapterResult, figures_dir: Path, EI: float, *, quick: bool)
     )
     result.notes.append(
         "FE wing, 750 N uniform, 30 patches: largest error "
-        + ", ".join(f"{name} {100 * value:.3g} %" for name, value in errors.items())
+        + ", ".join(
+            f"{wing['method_labels'][key]} {100 * value:.3g} %" for key, value in errors.items()
+        )
         + "."
     )

@@ -277,20 +277,24 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     voltages = patch_voltages(slope[None, :], layout)
     modes = modal_analysis(model, n_modes=20)
     basis = ModeBasis.from_aircraft(aircraft, modes.mode_shapes, WingSide.RIGHT, layout)
+    labels = {
+        "curvature": "fusevib curvature",
+        "modal": "fusevib modal (20 FE modes)",
+        "thesis": "thesis Eqs. 4.6-4.7",
+        "thesis_corrected": "thesis + correction factor",
+    }
     curves = {
-        "fusevib curvature": reconstruct(voltages, layout).deflection[0],
-        "fusevib modal (20 FE modes)": reconstruct(
-            voltages, layout, method=Method.MODAL, modes=basis
-        ).deflection[0],
-        "thesis Eqs. 4.6-4.7": reconstruct(voltages, layout, method=Method.THESIS).deflection[0],
-        "thesis + correction factor": reconstruct(
+        "curvature": reconstruct(voltages, layout).deflection[0],
+        "modal": reconstruct(voltages, layout, method=Method.MODAL, modes=basis).deflection[0],
+        "thesis": reconstruct(voltages, layout, method=Method.THESIS).deflection[0],
+        "thesis_corrected": reconstruct(
             voltages, layout, method=Method.THESIS, correction=ThesisCorrection()
         ).deflection[0],
     }
     scale = float(np.max(np.abs(w)))
     fig = plots.time_comparison(
         x,
-        [("FE wing (m)", w, "-")] + [(name, curve, "--") for name, curve in curves.items()],
+        [("FE wing (m)", w, "-")] + [(labels[key], curve, "--") for key, curve in curves.items()],
         title=f"FE wing, fuselage fixed, {WING_LOAD_N:.0f} N uniform, 30 patches",
         ylabel="w / max(w) of the FE wing",
         scale=1.0 / scale,
@@ -312,7 +316,8 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     )
     return {
         "fe_max_deflection_m": scale,
-        "max_error_relative": {name: _error(curve, w) for name, curve in curves.items()},
+        "max_error_relative": {key: _error(curve, w) for key, curve in curves.items()},
+        "method_labels": labels,
     }
 
 

@@ -369,8 +369,9 @@ def run_chapter5(
         "Static Chapter 5 cases (thesis Figs. 49-52): the deflection rebuilt from 30 patches per "
         "wing is within "
         + ", ".join(
-            f"{title}: {100 * max(case[w]['max_error_relative'] for w in ('right', 'left')):.3f} %"
-            for title, case in static.items()
+            f"{case['title']}: "
+            f"{100 * max(case[w]['max_error_relative'] for w in ('right', 'left')):.3f} %"
+            for case in static.values()
         )
         + " of the FE deflection (root frame on the elastic supports, where the patches cannot "
         "see the fuselage's heave and roll).",

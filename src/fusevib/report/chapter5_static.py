@@ -37,9 +37,23 @@ from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft
 from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 
 WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
-CASES = (
-    ("fuselage fixed, 50 N / 75 N", SupportKind.FIXED, 50.0, 75.0, "ch5_static_fixed"),
-    ("elastic supports, 50 N / 100 N", SupportKind.ELASTIC, 50.0, 100.0, "ch5_static_elastic"),
+CASES = (  # (metrics key, title, supports, right wing N, left wing N, figure stem)
+    (
+        "fixed_50n_75n",
+        "fuselage fixed, 50 N / 75 N",
+        SupportKind.FIXED,
+        50.0,
+        75.0,
+        "ch5_static_fixed",
+    ),
+    (
+        "elastic_50n_100n",
+        "elastic supports, 50 N / 100 N",
+        SupportKind.ELASTIC,
+        50.0,
+        100.0,
+        "ch5_static_elastic",
+    ),
 )
 
 
@@ -71,7 +85,7 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
     """The two cases of the module docstring: figures, data and errors."""
     metrics: dict[str, dict[str, Any]] = {}
     base = default_aircraft()
-    for title, kind, right_n, left_n, stem in CASES:
+    for key, title, kind, right_n, left_n, stem in CASES:
         config = dataclasses.replace(base, supports=dataclasses.replace(base.supports, kind=kind))
         aircraft = build_aircraft(config)
         layout = PatchLayout.uniform(
@@ -82,7 +96,7 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
         force = _uniform_load(aircraft, "R", right_n) + _uniform_load(aircraft, "L", left_n)
         displacement = _static_solve(aircraft, force)
         boundary = Boundary.CANTILEVER if kind is SupportKind.FIXED else Boundary.ROOT_FRAME
-        case: dict[str, Any] = {"loads_n": {"right": right_n, "left": left_n}}
+        case: dict[str, Any] = {"title": title, "loads_n": {"right": right_n, "left": left_n}}
         curves = []
         columns = [x]
         header = ["y_m"]
@@ -127,5 +141,5 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
             )
         )
         write_columns_csv(figures_dir / f"{stem}.csv", header, np.column_stack(columns))
-        metrics[title] = case
+        metrics[key] = case
     return metrics
