@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import scipy.linalg
 
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
@@ -133,8 +134,6 @@ def harmonic_cantilever(
         free[6 * k + 2] = free[6 * k + 4] = True
     K = mesh.K.toarray()[np.ix_(free, free)]
     M = mesh.M.toarray()[np.ix_(free, free)]
-    import scipy.linalg
-
     omega2, modes = scipy.linalg.eigh(K, M)
     omega = np.sqrt(omega2)
     eta = 0.04
