@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from fusevib.report import plots
 from fusevib.report import thesis_values as thesis
 from fusevib.report.chapter2_identification import identification_section
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 
 @dataclass
 class ChapterResult:
@@ -36,6 +39,10 @@ class ChapterResult:
     notes: list[str] = field(default_factory=list)
     tables: list[tuple[str, list[str], list[list[Any]]]] = field(default_factory=list)
     # (caption, header, rows)
+
+    def add_figure(self, figures_dir: Path, name: str, caption: str, fig: Figure) -> None:
+        """Save ``fig`` as ``figures_dir / name`` (PNG) and add it to the chapter's figures."""
+        self.figures.append((name, caption, plots.save_png(fig, figures_dir / name)))
 
 
 def comparison_row(
@@ -83,7 +90,7 @@ def _fuselage_time_case(
         scale=1e3,
     )
     png = stem.with_suffix(".png")
-    result.figures.append((png.name, caption, plots.save_png(fig, png)))
+    result.add_figure(png.parent, png.name, caption, fig)
     tag = printed_label.replace("thesis Eq. ", "x2_thesis_eq_").replace(".", "_")
     write_columns_csv(
         stem.with_suffix(".csv"),
@@ -169,12 +176,11 @@ def run_chapter2(
     fig = plots.mode_shapes(
         model.dof_labels, modal.mode_shapes, f, title="Thesis 3-DOF model: mode shapes"
     )
-    result.figures.append(
-        (
-            "ch2_mode_shapes.png",
-            "Mass-normalised mode shapes of the 3-DOF model (x1 wing 1, x2 fuselage, x3 wing 2).",
-            plots.save_png(fig, figures_dir / "ch2_mode_shapes.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch2_mode_shapes.png",
+        "Mass-normalised mode shapes of the 3-DOF model (x1 wing 1, x2 fuselage, x3 wing 2).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch2_mode_shapes.csv",
@@ -316,12 +322,11 @@ def run_chapter2(
         title="Fuselage receptance x2 / F, 1 N on both wings",
         unit="m/N",
     )
-    result.figures.append(
-        (
-            "ch2_frf_fuselage.png",
-            "Bode magnitude and phase of the fuselage response (thesis Figs. 15-16).",
-            plots.save_png(fig, figures_dir / "ch2_frf_fuselage.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch2_frf_fuselage.png",
+        "Bode magnitude and phase of the fuselage response (thesis Figs. 15-16).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch2_frf_fuselage.csv",

@@ -94,12 +94,11 @@ def run_chapter3(
             title=f"Fuselage motion, {name} on the wings (elastic supports)",
             ylabel="mm or mrad",
         )
-        result.figures.append(
-            (
-                f"{stem}.png",
-                f"Fuselage translations and rotations, {name} (thesis Figs. 22-33).",
-                plots.save_png(fig, figures_dir / f"{stem}.png"),
-            )
+        result.add_figure(
+            figures_dir,
+            f"{stem}.png",
+            f"Fuselage translations and rotations, {name} (thesis Figs. 22-33).",
+            fig,
         )
         write_columns_csv(
             figures_dir / f"{stem}.csv",
@@ -122,12 +121,11 @@ def run_chapter3(
         title="Fuselage response to 1 N on each wing",
         unit="per N",
     )
-    result.figures.append(
-        (
-            "ch3_frf.png",
-            "Fuselage FRF, 1 N on each wing, 0-40 Hz (thesis Figs. 34-35).",
-            plots.save_png(fig, figures_dir / "ch3_frf.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch3_frf.png",
+        "Fuselage FRF, 1 N on each wing, 0-40 Hz (thesis Figs. 34-35).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch3_frf.csv",
@@ -185,12 +183,11 @@ def run_chapter3(
         title="Validation step (-6 N / -12 N), not fitted on: identified model vs FE model",
         ylabel="mm or mrad",
     )
-    result.figures.append(
-        (
-            "ch3_identified.png",
-            "The 10-force identified model on the validation step case.",
-            plots.save_png(fig, figures_dir / "ch3_identified.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch3_identified.png",
+        "The 10-force identified model on the validation step case.",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch3_identified.csv",
@@ -290,13 +287,12 @@ def _mode_shape_figure(
         ylabel="w / peak",
         xlabel="y (m), left tip to right tip",
     )
-    result.figures.append(
-        (
-            "ch3_mode_shapes.png",
-            "The lowest modes that move the wings vertically, each scaled to a unit peak; the "
-            "flat part between the roots is the fuselage (rigid).",
-            plots.save_png(fig, figures_dir / "ch3_mode_shapes.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch3_mode_shapes.png",
+        "The lowest modes that move the wings vertically, each scaled to a unit peak; the "
+        "flat part between the roots is the fuselage (rigid).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch3_mode_shapes.csv",

@@ -83,9 +83,7 @@ def _case(
         label="thesis Eqs. 4.6-4.7 as printed",
     )
     ax.legend(loc="best", fontsize="small")
-    result.figures.append(
-        (f"{stem}.png", caption, plots.save_png(fig, figures_dir / f"{stem}.png"))
-    )
+    result.add_figure(figures_dir, f"{stem}.png", caption, fig)
     write_columns_csv(
         figures_dir / f"{stem}.csv",
         [

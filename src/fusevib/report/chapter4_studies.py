@@ -186,13 +186,12 @@ def harmonic_cantilever(
         title="Cantilever admittance at the tip, 1 N at node 3 (thesis Fig. 39)",
         unit="m/N",
     )
-    result.figures.append(
-        (
-            "ch4_harmonic_admittance.png",
-            "Tip admittance of the stand-in steel cantilever, 0-800 Hz: modal superposition "
-            "(Eq. 4.9) and the deflection rebuilt from 25 patch voltages (thesis Fig. 39).",
-            plots.save_png(fig, figures_dir / "ch4_harmonic_admittance.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch4_harmonic_admittance.png",
+        "Tip admittance of the stand-in steel cantilever, 0-800 Hz: modal superposition "
+        "(Eq. 4.9) and the deflection rebuilt from 25 patch voltages (thesis Fig. 39).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch4_harmonic_admittance.csv",
@@ -217,12 +216,11 @@ def harmonic_cantilever(
         ylabel="w (m/N), real part",
         xlabel="x along the beam (m)",
     )
-    result.figures.append(
-        (
-            "ch4_harmonic_298hz.png",
-            "Deflection shape at 298 Hz and the shape rebuilt from 25 patches (thesis Fig. 38).",
-            plots.save_png(fig, figures_dir / "ch4_harmonic_298hz.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch4_harmonic_298hz.png",
+        "Deflection shape at 298 Hz and the shape rebuilt from 25 patches (thesis Fig. 38).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch4_harmonic_298hz.csv",
@@ -299,14 +297,13 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
         scale=1.0 / scale,
         xlabel="y from the wing root (m)",
     )
-    result.figures.append(
-        (
-            "ch4_fe_wing_750n.png",
-            "The FE wing under 750 N spread over its span: the FE deflection and the deflections "
-            "rebuilt from 30 patches by each method (thesis Figs. 45 and 47; the thesis's "
-            "correction factor as transcribed from its Appendix B).",
-            plots.save_png(fig, figures_dir / "ch4_fe_wing_750n.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch4_fe_wing_750n.png",
+        "The FE wing under 750 N spread over its span: the FE deflection and the deflections "
+        "rebuilt from 30 patches by each method (thesis Figs. 45 and 47; the thesis's "
+        "correction factor as transcribed from its Appendix B).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch4_fe_wing_750n.csv",
@@ -342,14 +339,13 @@ def step_through_the_chain(figures_dir: Path, result: ChapterResult) -> dict[str
         title="A held tip load: PVDF and its amplifier forget a static strain",
         ylabel="mm",
     )
-    result.figures.append(
-        (
-            "ch4_step_high_pass.png",
-            "Tip deflection rebuilt from 30 patches after a 50 N tip load applied at 0.5 s and "
-            "held: with ideal voltages, and through a charge amplifier (first-order high-pass, "
-            "tau = 1 s), which decays as exp(-t / tau).",
-            plots.save_png(fig, figures_dir / "ch4_step_high_pass.png"),
-        )
+    result.add_figure(
+        figures_dir,
+        "ch4_step_high_pass.png",
+        "Tip deflection rebuilt from 30 patches after a 50 N tip load applied at 0.5 s and "
+        "held: with ideal voltages, and through a charge amplifier (first-order high-pass, "
+        "tau = 1 s), which decays as exp(-t / tau).",
+        fig,
     )
     write_columns_csv(
         figures_dir / "ch4_step_high_pass.csv",

@@ -263,13 +263,12 @@ def run_chapter5(
                 title="Moderate turbulence (not fitted on): fuselage predicted from 60 patches",
                 ylabel="mm or mrad",
             )
-            result.figures.append(
-                (
-                    "ch5_turbulence.png",
-                    "Fuselage roll and heave predicted from the 60 patch voltages "
-                    "(high-passed, noisy), against the FE model, in turbulence it was not fitted on.",
-                    plots.save_png(fig, figures_dir / "ch5_turbulence.png"),
-                )
+            result.add_figure(
+                figures_dir,
+                "ch5_turbulence.png",
+                "Fuselage roll and heave predicted from the 60 patch voltages "
+                "(high-passed, noisy), against the FE model, in turbulence it was not fitted on.",
+                fig,
             )
             write_columns_csv(
                 figures_dir / "ch5_turbulence.csv",

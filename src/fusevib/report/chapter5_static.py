@@ -132,13 +132,12 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
             ylabel="mm",
             xlabel="distance from the wing root (m)",
         )
-        result.figures.append(
-            (
-                f"{stem}.png",
-                f"Both wings' deflection, {title}: FE model and rebuilt from 30 patches per wing "
-                "(thesis Figs. 49-52).",
-                plots.save_png(fig, figures_dir / f"{stem}.png"),
-            )
+        result.add_figure(
+            figures_dir,
+            f"{stem}.png",
+            f"Both wings' deflection, {title}: FE model and rebuilt from 30 patches per wing "
+            "(thesis Figs. 49-52).",
+            fig,
         )
         write_columns_csv(figures_dir / f"{stem}.csv", header, np.column_stack(columns))
         metrics[key] = case

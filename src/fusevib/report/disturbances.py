@@ -46,13 +46,12 @@ def run_disturbances(
             title=f"{model.value} turbulence, moderate, {ALTITUDE_M:.0f} m, {AIRSPEED_M_S:.0f} m/s",
             ylabel="PSD ((m/s)^2/Hz)",
         )
-        result.figures.append(
-            (
-                f"{stem}.png",
-                f"{model.value.capitalize()} turbulence: spectra of a seeded {duration:.0f} s realisation "
-                "against the analytic ones.",
-                plots.save_png(fig, figures_dir / f"{stem}.png"),
-            )
+        result.add_figure(
+            figures_dir,
+            f"{stem}.png",
+            f"{model.value.capitalize()} turbulence: spectra of a seeded {duration:.0f} s realisation "
+            "against the analytic ones.",
+            fig,
         )
         write_columns_csv(
             figures_dir / f"{stem}.csv",
