@@ -101,3 +101,17 @@ def test_layout_errors() -> None:
     gapped = PatchLayout([0.0, 0.6], [0.5, 0.9], [1.0], [1.0], [1.0])
     with pytest.raises(ValidationError, match="leave a gap"):
         reconstruct(np.zeros((1, 2)), gapped)
+
+
+def test_patch_capacitance_is_the_parallel_plate_value() -> None:
+    import scipy.constants
+
+    from fusevib.sensing.piezo import patch_capacitance
+
+    layout = PatchLayout.uniform(0.0, 1.651, 30, h_b=0.02)
+    # eps0 eps33 A / h_s with the thesis's film (Table 10: eps33 = 7.6; Table 9: h_s = 2 mm),
+    # a 55 mm x 0.2 m electrode: 0.37 nF.
+    expected = scipy.constants.epsilon_0 * 7.6 * (1.651 / 30) * 0.2 / 2e-3
+    assert np.allclose(patch_capacitance(layout, 0.2), expected, rtol=1e-9)
+    with pytest.raises(ValidationError, match="width_m"):
+        patch_capacitance(layout, -1.0)

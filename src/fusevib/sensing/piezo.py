@@ -11,8 +11,14 @@ A patch measures the *change of slope* over its length (the integral of curvatur
 slope: the thesis's Eq. 4.6 reads it as the slope of the patch, which is why its rebuilt
 deflection drifts away over the outer part of a cantilever and needed a "correction factor".
 
-Default properties are the thesis's (Table 9): ``h31 = 0.4e9`` V/m (piezoelectric strain
-constant, volts per metre per unit strain) and ``h_s = 2e-3`` m.
+Default properties are the thesis's. Table 9 (sensor column): ``h31 = 0.4e9`` V/m
+(piezoelectric constant, volts per metre of thickness per unit strain), ``h_s = 2e-3`` m,
+density 1789 kg/m^3, ``E = 8.4e9`` Pa, ``nu = 0.18``. Table 10 (after its reference [21]):
+``e31 = 0.024`` C/m^2 (the stress constant, printed "A sec/m^2"), relative permittivities
+``eps11 = 7.4`` and ``eps33 = 7.6``. The two tables agree to 11 %: ``e31 / (eps0 eps33)`` is
+0.357e9 V/m against Table 9's 0.4e9; fusevib uses Table 9's ``h31`` as the thesis does.
+:func:`patch_capacitance` gives a patch's capacitance (parallel plates, ``eps0 eps33 A / h_s``)
+for the measurement chain's high-pass (:meth:`MeasurementChain.from_circuit`).
 """
 
 from __future__ import annotations
@@ -32,6 +38,15 @@ if TYPE_CHECKING:
 #: Thesis Table 9: PVDF piezoelectric constant (V/m) and sensor thickness (m).
 THESIS_H31_V_PER_M = 0.4e9
 THESIS_H_S_M = 2e-3
+#: Thesis Table 9: PVDF density (kg/m^3), Young's modulus (Pa) and Poisson's ratio.
+THESIS_PVDF_RHO_KG_M3 = 1789.0
+THESIS_PVDF_E_PA = 8.4e9
+THESIS_PVDF_NU = 0.18
+#: Thesis Table 10: piezoelectric stress constant e31 (C/m^2) and relative permittivity eps33.
+THESIS_E31_C_PER_M2 = 0.024
+THESIS_EPS33_RELATIVE = 7.6
+#: Vacuum permittivity (F/m), CODATA 2018.
+EPSILON_0_F_PER_M = 8.8541878128e-12
 #: Two patches closer than this (m) count as touching.
 CONTACT_TOLERANCE_M = 1e-9
 
@@ -214,3 +229,25 @@ def wing_patch_voltages(model: AircraftModel, side: WingSide, layout: PatchLayou
         rows += (end - start) / len(lines)
     voltages: FloatArray = -layout.gains[:, None] * rows
     return voltages
+
+
+def patch_capacitance(
+    layout: PatchLayout, width_m: float, *, relative_permittivity: float = THESIS_EPS33_RELATIVE
+) -> FloatArray:
+    """Capacitance (F) of each patch: parallel plates, ``eps0 eps_r l_i width / h_s``.
+
+    Parameters
+    ----------
+    layout : PatchLayout
+        Patch lengths and thicknesses.
+    width_m : float
+        Electrode width (m), across the span.
+    relative_permittivity : float
+        ``eps33`` of the film (thesis Table 10: 7.6).
+    """
+    from fusevib.core.validation import as_scalar
+
+    width = as_scalar(width_m, "width_m", positive=True, unit="m")
+    eps = as_scalar(relative_permittivity, "relative_permittivity", positive=True)
+    capacitance: FloatArray = EPSILON_0_F_PER_M * eps * layout.lengths * width / layout.h_s
+    return capacitance
