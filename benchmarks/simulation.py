@@ -5,7 +5,9 @@ point forces of the thesis's Ch. 3 -> the six fuselage DOF) under 100 seeded ran
 records, each 20 s at 1 kHz, with
 
 - fusevib: :func:`fusevib.analysis.transient.simulate` (exact first-order-hold discretisation,
-  then the blocked modal scan of :mod:`fusevib.core.recursion`, outputs only);
+  then the blocked modal scan of :mod:`fusevib.core.recursion`, outputs only), one record at a
+  time, and :func:`~fusevib.analysis.transient.simulate_many`, the whole campaign in one call
+  (one discretisation and decomposition, records scanned together);
 - ``scipy.signal.lsim`` (its default linear interpolation of the input = first-order hold);
 - python-control's ``forced_response`` (also linear between samples);
 
@@ -32,7 +34,7 @@ import scipy.signal
 
 from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
-from fusevib.analysis.transient import Hold, simulate
+from fusevib.analysis.transient import Hold, simulate, simulate_many
 from fusevib.core.structural import dense
 from fusevib.structure.aircraft import default_aircraft
 from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, vertical_force_loads
@@ -82,6 +84,11 @@ def part_simulation(n_realisations: int) -> list[list[str]]:
         f"{1 / DT_S:g} Hz), {n_realisations} realisations"
     )
     results: dict[str, tuple[float, list[np.ndarray]]] = {}
+    # The campaign at once: one discretisation and decomposition, records scanned together.
+    simulate_many(system, [u[:100] for u in forces[:2]], dt=DT_S, hold=Hold.FOH)  # warm up
+    start = time.perf_counter()
+    campaign = simulate_many(system, forces, dt=DT_S, hold=Hold.FOH)
+    campaign_seconds = time.perf_counter() - start
     for name, run in (
         ("fusevib simulate (FOH)", run_fusevib),
         ("scipy.signal.lsim", run_lsim),
@@ -91,6 +98,7 @@ def part_simulation(n_realisations: int) -> list[list[str]]:
         start = time.perf_counter()
         outputs = [run(u) for u in forces]
         results[name] = (time.perf_counter() - start, outputs)
+    results["fusevib simulate_many (all records)"] = (campaign_seconds, campaign)
     reference = results["fusevib simulate (FOH)"]
     print(
         f"{'method':<26}{'total (s)':>11}{'per record (ms)':>17}{'x fusevib':>11}{'max diff':>11}"

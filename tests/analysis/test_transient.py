@@ -90,3 +90,29 @@ def test_outputs_only_equal_the_full_simulation() -> None:
         fast = simulate(model, u, dt=1e-2, hold=hold, states=False)
         assert fast.states is None
         assert np.allclose(fast.outputs.values, full.outputs.values, rtol=1e-10, atol=1e-12)
+
+
+def test_simulate_many_equals_one_record_at_a_time() -> None:
+    """A campaign of records (equal and unequal lengths, a defective rigid-body block, both
+    holds) gives each record's own simulation."""
+    import numpy as np
+    import pytest
+
+    from fusevib.analysis.transient import Hold, simulate, simulate_many
+    from fusevib.core.exceptions import ValidationError
+    from fusevib.core.statespace import StateSpaceModel
+
+    rng = np.random.default_rng(9)
+    omega, zeta = np.array([2.0, 7.0, 0.0]), 0.03
+    n = omega.size
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2 * zeta * omega)]])
+    B = np.vstack([np.zeros((n, 2)), rng.standard_normal((n, 2))])
+    model = StateSpaceModel(A, B, rng.standard_normal((2, 2 * n)), rng.standard_normal((2, 2)))
+    records = [rng.standard_normal((length, 2)) for length in (500, 500, 321, 500)]
+    for hold in (Hold.ZOH, Hold.FOH):
+        together = simulate_many(model, records, dt=0.01, hold=hold)
+        for u, y in zip(records, together, strict=True):
+            alone = simulate(model, u, dt=0.01, hold=hold).outputs.values
+            assert np.allclose(y, alone, rtol=1e-10, atol=1e-12)
+    with pytest.raises(ValidationError, match=r"records\[1\]: expected 2 channels"):
+        simulate_many(model, [records[0], np.ones((10, 3))], dt=0.01)

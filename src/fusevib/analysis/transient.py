@@ -21,13 +21,14 @@ involved. A step load is reproduced exactly by ZOH; a smooth load (sine) with er
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.recursion import propagate, propagate_outputs
+from fusevib.core.recursion import OutputPropagator, propagate, propagate_outputs
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
@@ -100,6 +101,71 @@ class SimulationResult:
     states: FloatArray | None
 
 
+def _transition(
+    model: StateSpaceModel, dt: float | None, hold: Hold
+) -> tuple[float, FloatArray, FloatArray]:
+    """``dt``, ``Phi`` and ``G`` of ``x[k+1] = Phi x[k] + G [u[k]; u[k+1]]``.
+
+    The second block of ``G`` is zero for a discrete model and for ZOH.
+    """
+    if model.is_discrete:
+        assert model.dt is not None
+        if dt is not None and not np.isclose(dt, model.dt, rtol=1e-9):
+            raise ValidationError(f"dt: {dt} s differs from the discrete model's dt = {model.dt} s")
+        return model.dt, model.A, np.hstack([model.B, np.zeros_like(model.B)])
+    if dt is None:
+        raise ValidationError("dt: expected the sample time (s) to simulate a continuous model")
+    hm = hold_matrices(model.A, model.B, dt, hold)
+    return hm.dt, hm.Phi, np.hstack([hm.Gamma0 - hm.Gamma1, hm.Gamma1])
+
+
+def _pairs(u: FloatArray) -> FloatArray:
+    """Rows ``[u[k], u[k+1]]``; the last row only feeds a state after the record, never read."""
+    pairs: FloatArray = np.hstack([u, np.vstack([u[1:], u[-1:]])])
+    return pairs
+
+
+def simulate_many(
+    model: StateSpaceModel,
+    records: Sequence[ArrayInput],
+    *,
+    dt: float | None = None,
+    hold: Hold = Hold.ZOH,
+) -> list[FloatArray]:
+    """Outputs of ``model`` from rest for several input records (a load campaign).
+
+    The same as ``simulate(model, u, dt=dt, hold=hold, states=False).outputs.values`` for each
+    record, with the discretisation and the modal decomposition done once, and records of equal
+    length scanned together (:class:`fusevib.core.recursion.OutputPropagator`).
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Continuous (discretised exactly with ``hold``) or discrete.
+    records : sequence of array_like, each shape (n_samples_k, n_inputs)
+        Input records, time first, sampled every ``dt``.
+    dt : float, optional
+        Sample time (s); required for a continuous model.
+    hold : Hold
+        Inter-sample input behaviour for a continuous model.
+
+    Returns
+    -------
+    list of ndarray, shape (n_samples_k, n_outputs) each
+    """
+    inputs = [
+        as_signal_array(u, f"records[{k}]", n_channels=model.n_inputs)
+        for k, u in enumerate(records)
+    ]
+    for k, u in enumerate(inputs):
+        if u.shape[0] < 1:
+            raise ValidationError(f"records[{k}]: expected at least one sample, got none")
+    _, Phi, G = _transition(model, dt, hold)
+    propagator = OutputPropagator.prepare(Phi, G, model.C)
+    outputs = propagator.many([_pairs(u) for u in inputs])
+    return [y + u @ model.D.T for y, u in zip(outputs, inputs, strict=True)]
+
+
 def simulate(
     model: StateSpaceModel,
     inputs: ArrayInput | TimeSignals,
@@ -148,21 +214,8 @@ def simulate(
     if u.shape[0] < 1:
         raise ValidationError("inputs: expected at least one sample, got none")
     x_init = np.zeros(model.n_states) if x0 is None else as_vector(x0, "x0", length=model.n_states)
-    # x[k+1] = Phi x[k] + G [u[k]; u[k+1]] (the second block is zero for a discrete model / ZOH).
-    if model.is_discrete:
-        assert model.dt is not None
-        if dt is not None and not np.isclose(dt, model.dt, rtol=1e-9):
-            raise ValidationError(f"dt: {dt} s differs from the discrete model's dt = {model.dt} s")
-        step, Phi = model.dt, model.A
-        G = np.hstack([model.B, np.zeros_like(model.B)])
-    else:
-        if dt is None:
-            raise ValidationError("dt: expected the sample time (s) to simulate a continuous model")
-        hm = hold_matrices(model.A, model.B, dt, hold)
-        step, Phi = hm.dt, hm.Phi
-        G = np.hstack([hm.Gamma0 - hm.Gamma1, hm.Gamma1])
-    # Pairs (u[k], u[k+1]); the last row only feeds a state after the record, never read.
-    pairs = np.hstack([u, np.vstack([u[1:], u[-1:]])])
+    step, Phi, G = _transition(model, dt, hold)
+    pairs = _pairs(u)
     x: FloatArray | None = None
     if states:
         x = propagate(Phi, pairs @ G.T, x_init)

@@ -17,6 +17,8 @@ Only powers up to ``lambda^L`` appear, so the result is exact to rounding for an
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from fusevib.core.validation import ComplexArray
@@ -294,24 +296,108 @@ def propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray | None = None) 
     return out
 
 
-def _modal_outputs(
-    A: np.ndarray, inputs: np.ndarray, G: np.ndarray, C: np.ndarray, x0: np.ndarray
-) -> np.ndarray | None:
-    """``C x`` by the modal scan over one pole of each conjugate pair; None if ill-conditioned."""
-    eigenvalues, V = np.linalg.eig(A)
-    if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
-        return None
-    W = np.linalg.inv(V)  # xi = W x
-    # A, G, C, x0 are real: the modal coordinates of a conjugate pair are conjugate, so one of
-    # them is scanned and counted twice (its real part), a real pole once.
-    kept = eigenvalues.imag >= 0.0
-    weight = np.where(eigenvalues.imag > 0.0, 2.0, 1.0)[kept]
-    modal_inputs = (W @ G)[kept]  # (n_kept, m)
-    modal_outputs = (C @ V)[:, kept] * weight  # (p, n_kept)
-    forcing = inputs @ modal_inputs.T.real + 1j * (inputs @ modal_inputs.T.imag)
-    xi = first_order_scan(eigenvalues[kept], forcing, (W @ x0)[kept])
-    outputs: np.ndarray = xi.real @ modal_outputs.T.real - xi.imag @ modal_outputs.T.imag
-    return outputs
+@dataclass(frozen=True, eq=False)
+class _ModalPart:
+    """The modal scan of a well-conditioned (sub)system, one pole of each conjugate pair."""
+
+    poles: np.ndarray  # (r,) complex
+    inputs: np.ndarray  # (r, m) complex: modal input matrix
+    outputs: np.ndarray  # (p, r) complex, conjugate pairs counted twice
+    initial: np.ndarray  # (r, n_sub) complex: modal coordinates from the sub-state
+    index: np.ndarray  # the states of the subsystem
+
+    @classmethod
+    def prepare(
+        cls, A: np.ndarray, G: np.ndarray, C: np.ndarray, index: np.ndarray
+    ) -> _ModalPart | None:
+        eigenvalues, V = np.linalg.eig(A)
+        if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+            return None
+        W = np.linalg.inv(V)  # xi = W x
+        # A, G, C are real: the modal coordinates of a conjugate pair are conjugate, so one of
+        # them is scanned and counted twice (its real part), a real pole once.
+        kept = eigenvalues.imag >= 0.0
+        weight = np.where(eigenvalues.imag > 0.0, 2.0, 1.0)[kept]
+        return cls(
+            poles=eigenvalues[kept],
+            inputs=(W @ G)[kept],
+            outputs=(C @ V)[:, kept] * weight,
+            initial=W[kept],
+            index=index,
+        )
+
+    def apply(self, records: list[np.ndarray], x0s: list[np.ndarray]) -> list[np.ndarray]:
+        """Outputs of each record (same length), all scanned together as extra channels."""
+        r = self.poles.size
+        forcing = np.hstack(
+            [u @ self.inputs.T.real + 1j * (u @ self.inputs.T.imag) for u in records]
+        )
+        start = np.concatenate([self.initial @ x0[self.index] for x0 in x0s])
+        xi = first_order_scan(np.tile(self.poles, len(records)), forcing, start)
+        out = []
+        for k in range(len(records)):
+            part = xi[:, k * r : (k + 1) * r]
+            out.append(part.real @ self.outputs.T.real - part.imag @ self.outputs.T.imag)
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class OutputPropagator:
+    """``C x[k]`` for ``x[k+1] = A x[k] + G u[k]``, prepared once for many input records.
+
+    The eigen-decomposition (and, for a defective ``A``, the split into uncoupled groups, see
+    :func:`propagate`) is done once; each call then costs only the scans. Records of equal
+    length are scanned together, as extra channels of one blocked scan, ``chunk`` at a time.
+    """
+
+    modal: _ModalPart | None
+    defective: tuple[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], ...]
+    n_states: int
+    n_outputs: int
+
+    @classmethod
+    def prepare(cls, A: np.ndarray, G: np.ndarray, C: np.ndarray) -> OutputPropagator:
+        """For real ``A`` (n, n), ``G`` (n, m), ``C`` (p, n)."""
+        n = A.shape[0]
+        everything = np.arange(n)
+        modal = _ModalPart.prepare(A, G, C, everything) if n else None
+        groups: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        if n and modal is None:
+            regular, defective = _split_defective(A)
+            for g in defective:
+                groups.append((A[np.ix_(g, g)], G[g], C[:, g], g))
+            if regular.size:
+                sub = A[np.ix_(regular, regular)]
+                modal = _ModalPart.prepare(sub, G[regular], C[:, regular], regular)
+                assert modal is not None  # _split_defective checked it
+        return cls(modal=modal, defective=tuple(groups), n_states=n, n_outputs=C.shape[0])
+
+    def __call__(self, inputs: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+        """Outputs (N, p) of one record of inputs (N, m) from ``x0`` (zero by default)."""
+        return self.many([inputs], None if x0 is None else [x0])[0]
+
+    def many(
+        self, records: list[np.ndarray], x0s: list[np.ndarray] | None = None, *, chunk: int = 16
+    ) -> list[np.ndarray]:
+        """Outputs of several records of inputs, each (N_k, m); those of equal length together."""
+        starts = x0s if x0s is not None else [np.zeros(self.n_states)] * len(records)
+        out: list[np.ndarray] = [np.zeros((u.shape[0], self.n_outputs)) for u in records]
+        for A, G, C, g in self.defective:
+            for k, (u, x0) in enumerate(zip(records, starts, strict=True)):
+                out[k] += linear_scan(A, u @ G.T, x0[g]) @ C.T
+        if self.modal is not None:
+            by_length: dict[int, list[int]] = {}
+            for k, u in enumerate(records):
+                by_length.setdefault(u.shape[0], []).append(k)
+            for members in by_length.values():
+                for first in range(0, len(members), chunk):
+                    batch = members[first : first + chunk]
+                    parts = self.modal.apply(
+                        [records[k] for k in batch], [starts[k] for k in batch]
+                    )
+                    for k, part in zip(batch, parts, strict=True):
+                        out[k] += part
+        return out
 
 
 def propagate_outputs(
@@ -326,7 +412,8 @@ def propagate_outputs(
     For a real system with few outputs and inputs this is several times cheaper than
     :func:`propagate` followed by ``@ C.T``: the inputs enter the modal coordinates directly,
     only one pole of each conjugate pair is scanned, and the outputs are read from the modal
-    coordinates. A defective ``A`` is split as in :func:`propagate`.
+    coordinates. A defective ``A`` is split as in :func:`propagate`. For many records of the
+    same system, prepare an :class:`OutputPropagator` once.
 
     Parameters
     ----------
@@ -346,22 +433,6 @@ def propagate_outputs(
     ndarray, shape (N, p)
         ``C x[0]``, ..., ``C x[N-1]``.
     """
-    n = A.shape[0]
-    x0 = np.zeros(n) if x0 is None else x0
-    if n == 0:
+    if A.shape[0] == 0:
         return np.zeros((inputs.shape[0], C.shape[0]))
-    outputs = _modal_outputs(A, inputs, G, C, x0)
-    if outputs is not None:
-        return outputs
-    regular, defective = _split_defective(A)
-    outputs = np.zeros((inputs.shape[0], C.shape[0]))
-    for group in defective:
-        states = linear_scan(A[np.ix_(group, group)], inputs @ G[group].T, x0[group])
-        outputs += states @ C[:, group].T
-    if regular.size:
-        part = _modal_outputs(
-            A[np.ix_(regular, regular)], inputs, G[regular], C[:, regular], x0[regular]
-        )
-        assert part is not None  # _split_defective checked it
-        outputs += part
-    return outputs
+    return OutputPropagator.prepare(A, G, C)(inputs, x0)
