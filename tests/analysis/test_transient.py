@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from fusevib.analysis.transient import Hold, discretize, simulate
+from fusevib.analysis.transient import Hold, discretize, simulate, simulate_many
 from fusevib.core.exceptions import DimensionError, ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
@@ -70,20 +70,23 @@ def test_errors(system):
         discretize(discrete, 0.01)
 
 
+def _modes_and_a_free_body(
+    rng: np.random.Generator, omega: list[float], zeta: float, feedthrough: bool
+) -> StateSpaceModel:
+    """Modal state space of damped modes at ``omega`` (rad/s) plus a free rigid-body mode
+    (a defective double pole at 0), two random inputs and outputs."""
+    w = np.array([*omega, 0.0])
+    n = w.size
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(w**2), -np.diag(2 * zeta * w)]])
+    B = np.vstack([np.zeros((n, 2)), rng.standard_normal((n, 2))])
+    D = rng.standard_normal((2, 2)) if feedthrough else np.zeros((2, 2))
+    return StateSpaceModel(A, B, rng.standard_normal((2, 2 * n)), D)
+
+
 def test_outputs_only_equal_the_full_simulation() -> None:
     """simulate(states=False) reads the outputs from the modal coordinates: same numbers."""
-    import numpy as np
-
-    from fusevib.analysis.transient import Hold, simulate
-    from fusevib.core.statespace import StateSpaceModel
-
     rng = np.random.default_rng(5)
-    # Two damped modes and a free rigid-body mode (defective: double pole at 0).
-    omega, zeta = np.array([3.0, 11.0, 0.0]), 0.05
-    n = omega.size
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2 * zeta * omega)]])
-    B = np.vstack([np.zeros((n, 2)), rng.standard_normal((n, 2))])
-    model = StateSpaceModel(A, B, rng.standard_normal((2, 2 * n)), np.zeros((2, 2)))
+    model = _modes_and_a_free_body(rng, [3.0, 11.0], 0.05, feedthrough=False)
     u = rng.standard_normal((3000, 2))
     for hold in (Hold.ZOH, Hold.FOH):
         full = simulate(model, u, dt=1e-2, hold=hold)
@@ -95,19 +98,8 @@ def test_outputs_only_equal_the_full_simulation() -> None:
 def test_simulate_many_equals_one_record_at_a_time() -> None:
     """A campaign of records (equal and unequal lengths, a defective rigid-body block, both
     holds) gives each record's own simulation."""
-    import numpy as np
-    import pytest
-
-    from fusevib.analysis.transient import Hold, simulate, simulate_many
-    from fusevib.core.exceptions import ValidationError
-    from fusevib.core.statespace import StateSpaceModel
-
     rng = np.random.default_rng(9)
-    omega, zeta = np.array([2.0, 7.0, 0.0]), 0.03
-    n = omega.size
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -np.diag(2 * zeta * omega)]])
-    B = np.vstack([np.zeros((n, 2)), rng.standard_normal((n, 2))])
-    model = StateSpaceModel(A, B, rng.standard_normal((2, 2 * n)), rng.standard_normal((2, 2)))
+    model = _modes_and_a_free_body(rng, [2.0, 7.0], 0.03, feedthrough=True)
     records = [rng.standard_normal((length, 2)) for length in (500, 500, 321, 500)]
     for hold in (Hold.ZOH, Hold.FOH):
         together = simulate_many(model, records, dt=0.01, hold=hold)

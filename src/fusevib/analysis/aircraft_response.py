@@ -23,6 +23,8 @@ import enum
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg
 
 from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
@@ -122,6 +124,7 @@ def aircraft_state_space(
     *,
     n_modes: int = 40,
     chordwise_offset_m: float | None = None,
+    modes: ModalResult | None = None,
 ) -> StateSpaceModel:
     """Continuous modal model from the ten wing point forces to the fuselage and the load points.
 
@@ -135,6 +138,9 @@ def aircraft_state_space(
         in-plane wing bending) are left out, as they never move from rest.
     chordwise_offset_m : float, optional
         Distance of the load points ahead of the elastic axis (m); a quarter chord by default.
+    modes : ModalResult, optional
+        The model's modes when already computed (``modal_analysis(model.structural, ...)``);
+        then ``n_modes`` is not used.
 
     Returns
     -------
@@ -143,20 +149,48 @@ def aircraft_state_space(
         moves, then ``R<k>.uz``, ``L<k>.uz`` (m).
     """
     structural = model.structural
-    if not 1 <= n_modes <= structural.n_dof:
+    if modes is None and not 1 <= n_modes <= structural.n_dof:
         raise ValidationError(f"n_modes: expected 1 to {structural.n_dof}, got {n_modes}")
     nodes = load_nodes(model)
     offset = 0.25 * model.config.wing.chord if chordwise_offset_m is None else chordwise_offset_m
     loads, names = vertical_force_loads(model, nodes, offset)
-    modes = _excited(modal_analysis(structural, n_modes=n_modes), loads)
+    computed = modal_analysis(structural, n_modes=n_modes) if modes is None else modes
+    excited = _excited(computed, loads)
     fuselage = [d for d in FUSELAGE_DOFS if d in structural.dof_labels]
     wing = [f"{side}{k}.uz" for side in ("R", "L") for k in nodes]
     return modal_state_space(
         structural,
-        modes,
+        excited,
         [],
         [*fuselage, *wing],
-        damping_terms=model.config.modal_damping(modes.natural_frequencies_rad_s),
+        damping_terms=model.config.modal_damping(excited.natural_frequencies_rad_s),
         load_vectors=loads,
         input_names=names,
     )
+
+
+def static_response(model: AircraftModel, force: FloatArray) -> FloatArray:
+    """Static displacements ``K x = f`` (m, rad) of the aircraft under nodal loads ``force``.
+
+    On the elastic supports nothing resists fore-aft translation (a rigid-body mode, ``K``
+    singular); vertical loads do not excite it, so that DOF is held at zero. A load that does
+    push fore-aft has no static answer there.
+
+    Parameters
+    ----------
+    model : AircraftModel
+        The assembled aircraft.
+    force : ndarray, shape (n_dof,)
+        Nodal forces (N) and moments (N m).
+    """
+    structural = model.structural
+    load = as_vector(force, "force", length=structural.n_dof)
+    keep = np.array([label != "F.ux" for label in structural.dof_labels])
+    if not keep.all() and load[~keep].any():
+        raise ValidationError(
+            "force: a fore-aft load on the unrestrained fuselage has no static answer"
+        )
+    K = sp.csc_array(structural.K)[keep][:, keep]
+    x = np.zeros(structural.n_dof)
+    x[keep] = scipy.sparse.linalg.spsolve(sp.csc_array(K), load[keep])
+    return x

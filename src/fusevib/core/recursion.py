@@ -247,8 +247,9 @@ def _split_defective(A: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
     groups = [np.flatnonzero(labels == g) for g in range(n_groups)]
     if n_groups == 1:
         return np.zeros(0, dtype=int), groups
-    regular = [g for g in groups if _conditioned(A[np.ix_(g, g)])]
-    defective = [g for g in groups if not _conditioned(A[np.ix_(g, g)])]
+    conditioned = [_conditioned(A[np.ix_(g, g)]) for g in groups]
+    regular = [g for g, ok in zip(groups, conditioned, strict=True) if ok]
+    defective = [g for g, ok in zip(groups, conditioned, strict=True) if not ok]
     index = np.concatenate(regular) if regular else np.zeros(0, dtype=int)
     if index.size and not _conditioned(A[np.ix_(index, index)]):
         return np.zeros(0, dtype=int), groups

@@ -71,7 +71,7 @@ def run_chapter3(
     modal = modal_analysis(model, n_modes=N_MODES)
     names = describe_modes(aircraft, modal.mode_shapes, modal.natural_frequencies_hz)
     _mode_shape_figure(result, figures_dir, aircraft, modal, names)
-    system = aircraft_state_space(aircraft, n_modes=N_MODES)
+    system = aircraft_state_space(aircraft, modes=modal)
     input_names = list(system.input_names)
     t = np.arange(0.0, DURATION_S, DT_S)
     discrete = {hold: discretize(system, DT_S, hold) for hold in (Hold.ZOH, Hold.FOH)}

@@ -29,7 +29,7 @@ from fusevib.report import plots
 from fusevib.report.chapter2 import ChapterResult
 from fusevib.sensing.electronics import MeasurementChain
 from fusevib.sensing.mode_basis import ModeBasis
-from fusevib.sensing.piezo import PatchLayout, patch_voltages
+from fusevib.sensing.piezo import PatchLayout, patch_voltages, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, Method, ThesisCorrection, reconstruct
 
 #: Thesis Table 9: the steel beam.
@@ -246,11 +246,10 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     """750 N spread over the right wing of the fixed FE aircraft, 30 patches (thesis Fig. 45-47)."""
     import dataclasses
 
-    import scipy.sparse.linalg
-
+    from fusevib.analysis.aircraft_response import static_response
     from fusevib.analysis.modal import modal_analysis
     from fusevib.structure.aircraft import SupportKind, default_aircraft
-    from fusevib.structure.fe.aircraft_model import build_aircraft
+    from fusevib.structure.fe.aircraft_model import build_aircraft, uniform_wing_load
     from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 
     base = default_aircraft()
@@ -262,16 +261,10 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     n, L = config.wing.n_elements, config.wing.semi_span
     layout = PatchLayout.uniform(0.0, L, n, h_b=WING_SKIN_M)
     x = layout.boundaries
-    # Consistent nodal loads of a uniform q = 750 N / L upwards on each element.
-    q, le = WING_LOAD_N / L, L / n
-    force = np.zeros(model.n_dof)
-    for k in range(1, n + 1):
-        force[model.dof_labels.index(f"R{k}.uz")] = q * le if k < n else q * le / 2
-    force[model.dof_labels.index(f"R{n}.rx")] = -q * le**2 / 12
-    displacement = scipy.sparse.linalg.spsolve(scipy.sparse.csc_array(model.K), force)
+    # 750 N spread uniformly over the right wing, upwards (consistent nodal loads).
+    displacement = static_response(aircraft, uniform_wing_load(aircraft, "R", WING_LOAD_N))
     w = wing_field(aircraft, WingSide.RIGHT, x, WingQuantity.DEFLECTION) @ displacement
-    slope = wing_field(aircraft, WingSide.RIGHT, x, WingQuantity.SLOPE) @ displacement
-    voltages = patch_voltages(slope[None, :], layout)
+    voltages = (wing_patch_voltages(aircraft, WingSide.RIGHT, layout) @ displacement)[None, :]
     modes = modal_analysis(model, n_modes=20)
     basis = ModeBasis.from_aircraft(aircraft, modes.mode_shapes, WingSide.RIGHT, layout)
     labels = {

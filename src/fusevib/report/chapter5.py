@@ -156,17 +156,6 @@ def run_chapter5(
     _, train_v, train_f = records["training: moderate turbulence"]
     index = [FUSELAGE_DOFS.index(d) for d in ("F.uz", "F.rx", "F.ry")]
     max_order = 12 if quick else 24  # vertical gusts excite five modes below 25 Hz (10 states)
-    with warnings.catch_warnings():  # candidates of the automatic order may reflect a pole
-        warnings.simplefilter("ignore", StabilityWarning)
-        predictor = FuselagePredictor(
-            max_order=max_order, order_criterion=OrderCriterion.VALIDATION
-        ).fit(
-            train_v,
-            train_f[:, index],
-            dt=DT_S,
-            output_names=list(EXCITED),
-            output_units=["m", "rad", "rad"],
-        )
 
     def rebuilt(voltages: np.ndarray) -> np.ndarray:
         """Deflections (m) at x_1 .. x_30 of each wing, root frame, from the 60 voltages."""
@@ -193,9 +182,11 @@ def run_chapter5(
                 train_f[:, index] if outputs is None else outputs,
                 dt=DT_S,
                 output_names=list(EXCITED),
+                output_units=["m", "rad", "rad"],
             )
 
-    from_deflections = fit_variant(rebuilt(train_v), 0)
+    predictor = fit_variant(train_v)
+    from_deflections = fit_variant(rebuilt(train_v))
     comparison: list[dict[str, Any]] = []
     for name, (kind, voltages, fuselage) in records.items():
         if kind not in ("turbulence", "gust") or name.startswith("training"):

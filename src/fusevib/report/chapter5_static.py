@@ -24,16 +24,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.sparse
-import scipy.sparse.linalg
 
+from fusevib.analysis.aircraft_response import static_response
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter2 import ChapterResult
 from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, reconstruct
 from fusevib.structure.aircraft import SupportKind, default_aircraft
-from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft
+from fusevib.structure.fe.aircraft_model import build_aircraft, uniform_wing_load
 from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 
 WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
@@ -57,30 +56,6 @@ CASES = (  # (metrics key, title, supports, right wing N, left wing N, figure st
 )
 
 
-def _uniform_load(aircraft: AircraftModel, side: str, total_n: float) -> np.ndarray:
-    """Consistent nodal loads of ``total_n`` spread uniformly (upward) along one beam wing."""
-    model = aircraft.structural
-    n, L = aircraft.config.wing.n_elements, aircraft.config.wing.semi_span
-    q, le = total_n / L, L / n
-    force = np.zeros(model.n_dof)
-    for k in range(1, n + 1):
-        force[model.dof_labels.index(f"{side}{k}.uz")] = q * le if k < n else q * le / 2
-    # End moment of the last element, about x; the left wing's span runs along -y.
-    sign = 1.0 if side == "R" else -1.0
-    force[model.dof_labels.index(f"{side}{n}.rx")] = -sign * q * le**2 / 12
-    return force
-
-
-def _static_solve(aircraft: AircraftModel, force: np.ndarray) -> np.ndarray:
-    """``K x = f``; an unrestrained fore-aft rigid mode (elastic supports), unloaded, is held."""
-    model = aircraft.structural
-    keep = np.array([label != "F.ux" for label in model.dof_labels])
-    K = scipy.sparse.csc_array(model.K)[keep][:, keep]
-    x = np.zeros(model.n_dof)
-    x[keep] = scipy.sparse.linalg.spsolve(scipy.sparse.csc_array(K), force[keep])
-    return x
-
-
 def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict[str, Any]]:
     """The two cases of the module docstring: figures, data and errors."""
     metrics: dict[str, dict[str, Any]] = {}
@@ -93,8 +68,8 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
         )
         x = layout.boundaries
         # Forces on the bottom faces, pushing up, as in the thesis.
-        force = _uniform_load(aircraft, "R", right_n) + _uniform_load(aircraft, "L", left_n)
-        displacement = _static_solve(aircraft, force)
+        force = uniform_wing_load(aircraft, "R", right_n) + uniform_wing_load(aircraft, "L", left_n)
+        displacement = static_response(aircraft, force)
         boundary = Boundary.CANTILEVER if kind is SupportKind.FIXED else Boundary.ROOT_FRAME
         case: dict[str, Any] = {"title": title, "loads_n": {"right": right_n, "left": left_n}}
         curves = []

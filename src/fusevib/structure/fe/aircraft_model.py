@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from fusevib.core.exceptions import ValidationError
 from fusevib.core.structural import StructuralModel
 from fusevib.structure.aircraft import AircraftConfig, SupportKind, WingStructure
 from fusevib.structure.fe.beams import DOF, beam_mesh
@@ -398,3 +399,29 @@ def vertical_force_loads(
             columns.append(vector)
             names.append(f"F_{side}{k}")
     return np.column_stack(columns), names
+
+
+def uniform_wing_load(model: AircraftModel, side: str, total_n: float) -> np.ndarray:
+    """Consistent nodal loads of ``total_n`` (N, upward) spread uniformly along one beam wing.
+
+    Each element of length ``L_e`` carrying ``q = total_n / semi_span`` gives ``q L_e / 2`` to
+    each of its nodes and the end moments ``+-q L_e^2 / 12``; inside the wing the moments of
+    neighbouring elements cancel, leaving the tip's (about x; the left wing's span runs along
+    -y). The root's share goes to the fuselage through the rigid link, and is left out here
+    as the thesis's loads are on the wing faces.
+
+    Returns
+    -------
+    ndarray, shape (n_dof,)
+    """
+    if model.config.wing.structure is not WingStructure.BEAM:
+        raise ValidationError("model: uniform_wing_load is for beam wings")
+    labels = model.structural.dof_labels
+    n, L = model.config.wing.n_elements, model.config.wing.semi_span
+    q, le = total_n / L, L / n
+    force = np.zeros(len(labels))
+    for k in range(1, n + 1):
+        force[labels.index(f"{side}{k}.uz")] = q * le if k < n else q * le / 2
+    sign = 1.0 if side == "R" else -1.0
+    force[labels.index(f"{side}{n}.rx")] = -sign * q * le**2 / 12
+    return force
