@@ -10,8 +10,8 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.identification.estimator import SubspaceID
 from fusevib.presets import thesis_3dof
 from fusevib.report import thesis_values as thesis
-from fusevib.report.chapter2 import comparison_row
 from fusevib.report.chapter2_identification import identification_section
+from fusevib.report.chapter_result import comparison_row
 
 from ..conftest import symmetric_3dof_eigenvalues
 

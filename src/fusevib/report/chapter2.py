@@ -7,7 +7,6 @@ and the data behind them into a directory, and returns the metrics and compariso
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -24,40 +23,10 @@ from fusevib.presets import SineReading, thesis_3dof, thesis_eq_2_26_state_space
 from fusevib.report import plots
 from fusevib.report import thesis_values as thesis
 from fusevib.report.chapter2_identification import identification_section
+from fusevib.report.chapter_result import ChapterResult, comparison_row
 
 if TYPE_CHECKING:
-    from matplotlib.figure import Figure
-
-
-@dataclass
-class ChapterResult:
-    """What a chapter contributes to the report."""
-
-    metrics: dict[str, Any]
-    comparison: list[dict[str, Any]]
-    figures: list[tuple[str, str, bytes]] = field(default_factory=list)  # (file, caption, png)
-    notes: list[str] = field(default_factory=list)
-    tables: list[tuple[str, list[str], list[list[Any]]]] = field(default_factory=list)
-    # (caption, header, rows)
-
-    def add_figure(self, figures_dir: Path, name: str, caption: str, fig: Figure) -> None:
-        """Save ``fig`` as ``figures_dir / name`` (PNG) and add it to the chapter's figures."""
-        self.figures.append((name, caption, plots.save_png(fig, figures_dir / name)))
-
-
-def comparison_row(
-    quantity: str, thesis_value: float, fusevib_value: float, unit: str, note: str
-) -> dict[str, Any]:
-    """One ``thesis_comparison`` row with the relative difference (None when the thesis says 0)."""
-    relative = None if thesis_value == 0.0 else (fusevib_value - thesis_value) / abs(thesis_value)
-    return {
-        "quantity": quantity,
-        "thesis": float(thesis_value),
-        "fusevib": float(fusevib_value),
-        "unit": unit,
-        "relative_difference": relative,
-        "note": note,
-    }
+    pass
 
 
 def _fuselage_time_case(

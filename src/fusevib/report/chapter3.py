@@ -41,7 +41,7 @@ from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import simulate_model
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
-from fusevib.report.chapter2 import ChapterResult
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.structure.aircraft import default_aircraft
 from fusevib.structure.fe.aircraft_model import (
     FUSELAGE_DOFS,

@@ -22,7 +22,6 @@ import numpy as np
 
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
-from fusevib.report.chapter2 import ChapterResult
 from fusevib.report.chapter4_studies import (
     MODAL_MODES,
     convergence_table,
@@ -30,6 +29,7 @@ from fusevib.report.chapter4_studies import (
     harmonic_cantilever,
     step_through_the_chain,
 )
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.sensing.piezo import PatchLayout, patch_voltages
 from fusevib.sensing.reconstruction import Boundary, Method, reconstruct
 from fusevib.structure.aircraft import default_aircraft

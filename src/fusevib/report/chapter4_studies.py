@@ -26,7 +26,7 @@ import scipy.linalg
 
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
-from fusevib.report.chapter2 import ChapterResult
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.sensing.electronics import MeasurementChain
 from fusevib.sensing.mode_basis import ModeBasis
 from fusevib.sensing.piezo import PatchLayout, patch_voltages, wing_patch_voltages

@@ -44,8 +44,8 @@ from fusevib.loads.gusts import one_minus_cosine_gust
 from fusevib.loads.turbulence import Severity, generate, low_altitude_field
 from fusevib.prediction import FuselagePredictor
 from fusevib.report import plots
-from fusevib.report.chapter2 import ChapterResult
 from fusevib.report.chapter5_static import run_static_cases
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.sensing.electronics import MeasurementChain
 from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, reconstruct

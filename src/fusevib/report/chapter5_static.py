@@ -28,7 +28,7 @@ import numpy as np
 from fusevib.analysis.aircraft_response import static_response
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
-from fusevib.report.chapter2 import ChapterResult
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, reconstruct
 from fusevib.structure.aircraft import SupportKind, default_aircraft

@@ -11,7 +11,7 @@ import scipy.signal
 from fusevib.io.tables import write_columns_csv
 from fusevib.loads.turbulence import Severity, SpectrumModel, generate, low_altitude_field, spectrum
 from fusevib.report import plots
-from fusevib.report.chapter2 import ChapterResult
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.structure.aircraft import default_aircraft
 
 ALTITUDE_M, AIRSPEED_M_S, SEED = 100.0, 25.0, 8785

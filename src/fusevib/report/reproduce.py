@@ -13,6 +13,7 @@ import os
 import shutil
 import tempfile
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -21,18 +22,102 @@ from fusevib.core.exceptions import StageError, ValidationError
 from fusevib.io.atomic import atomic_write_text
 from fusevib.report import html
 from fusevib.report.benchmarks import section as benchmark_section
-from fusevib.report.chapter2 import ChapterResult, run_chapter2
+from fusevib.report.chapter2 import run_chapter2
 from fusevib.report.chapter3 import run_chapter3
 from fusevib.report.chapter4 import run_chapter4
 from fusevib.report.chapter5 import run_chapter5
+from fusevib.report.chapter_result import ChapterResult
 from fusevib.report.disturbances import run_disturbances
 
 METRICS_SCHEMA = "fusevib.metrics/1"
 
 
-def _stage(name: str, run: Callable[[], ChapterResult]) -> ChapterResult:
+@dataclass(frozen=True)
+class Chapter:
+    """One chapter of the report: how it is run, named and introduced.
+
+    Attributes
+    ----------
+    key : str
+        Its key in ``metrics.json`` (``chapters``, ``thesis_errata``).
+    stage : str
+        Its name in a failure message.
+    title, intro : str
+        Its section heading and first paragraph in ``report.html``.
+    run : callable
+        ``run(figures_dir, quick=..., progress=...) -> ChapterResult``.
+    thesis : bool
+        It reproduces a thesis chapter: its comparison rows and notes go to
+        ``thesis_comparison`` and ``thesis_errata``.
+    """
+
+    key: str
+    stage: str
+    title: str
+    intro: str
+    run: Callable[..., ChapterResult]
+    thesis: bool = True
+
+
+#: The report's chapters, in order: the one place a chapter is named.
+CHAPTERS = (
+    Chapter(
+        "ch2_lumped",
+        "chapter 2 (lumped model)",
+        "Chapter 2: the 3-DOF lumped model",
+        "Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
+        "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.",
+        run_chapter2,
+    ),
+    Chapter(
+        "ch3_aircraft",
+        "chapter 3 (finite-element aircraft)",
+        "Chapter 3: the finite-element aircraft",
+        "The thesis's UAV as a finite-element model: elastic wings on a rigid fuselage "
+        "on its elastic foundation; the thesis's step, sine and FRF cases, and the "
+        "force-to-fuselage model identified from random forces and validated on them.",
+        run_chapter3,
+    ),
+    Chapter(
+        "ch4_sensing",
+        "chapter 4 (PVDF sensing)",
+        "Chapter 4: PVDF patches and the rebuilt deflection",
+        "Patch voltages from closed-form beams, a harmonic cantilever and the FE wing; "
+        "the deflection rebuilt from them by fusevib's curvature and modal methods and "
+        "by the thesis's Eqs. 4.6-4.7, side by side, with their error by patch count.",
+        run_chapter4,
+    ),
+    Chapter(
+        "ch5_predictor",
+        "chapter 5 (predictor under turbulence)",
+        "Chapter 5 and beyond: the fuselage predicted from 60 wing patches",
+        "The thesis's static wing cases; then the FE aircraft in turbulence and a 1-cos "
+        "gust, 30 PVDF patches per wing with a high-pass charge amplifier and noise, and "
+        "a predictor fitted on one turbulence record and validated on records it never "
+        "saw, with its inputs, lead time and design alternatives compared.",
+        run_chapter5,
+    ),
+    Chapter(
+        "disturbances",
+        "disturbances (turbulence)",
+        "Beyond the thesis: atmospheric turbulence",
+        "Seeded Dryden and von Karman realisations (MIL-F-8785C, low altitude) against the "
+        "analytic spectra; the inputs of the turbulence validation of the predictor.",
+        run_disturbances,
+        thesis=False,
+    ),
+)
+
+
+def _stage(
+    name: str,
+    run: Callable[..., ChapterResult],
+    figures: Path,
+    quick: bool,
+    progress: Callable[[str], None],
+) -> ChapterResult:
     try:
-        return run()
+        return run(figures, quick=quick, progress=progress)
     except Exception as exc:
         raise StageError(f"stage {name!r} failed: {type(exc).__name__}: {exc}") from exc
 
@@ -91,94 +176,40 @@ def run_reproduce(
     """
     target = Path(out)
     if target.exists() and not target.is_dir():
-        raise ValidationError(f"--out: {str(target)!r} exists and is not a directory")
+        raise ValidationError(f"out: {str(target)!r} exists and is not a directory")
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
-        raise ValidationError(f"--out: directory {str(parent)!r} does not exist")
+        raise ValidationError(f"out: directory {str(parent)!r} does not exist")
     staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
     staging.chmod(0o755)
     try:
         figures = staging / "figures"
         figures.mkdir()
-        ch2 = _stage(
-            "chapter 2 (lumped model)",
-            lambda: run_chapter2(figures, quick=quick, progress=progress),
-        )
-        ch3 = _stage(
-            "chapter 3 (finite-element aircraft)",
-            lambda: run_chapter3(figures, quick=quick, progress=progress),
-        )
-        ch4 = _stage(
-            "chapter 4 (PVDF sensing)",
-            lambda: run_chapter4(figures, quick=quick, progress=progress),
-        )
-        ch5 = _stage(
-            "chapter 5 (predictor under turbulence)",
-            lambda: run_chapter5(figures, quick=quick, progress=progress),
-        )
-        disturbances = _stage(
-            "disturbances (turbulence)",
-            lambda: run_disturbances(figures, quick=quick, progress=progress),
-        )
+        results: dict[str, ChapterResult] = {}
+        for chapter in CHAPTERS:
+            results[chapter.key] = _stage(chapter.stage, chapter.run, figures, quick, progress)
         progress("report: metrics.json and report.html")
         metrics: dict[str, Any] = {
             "schema": METRICS_SCHEMA,
             "fusevib_version": __version__,
             "quick": quick,
-            "chapters": {
-                "ch2_lumped": ch2.metrics,
-                "ch3_aircraft": ch3.metrics,
-                "ch4_sensing": ch4.metrics,
-                "ch5_predictor": ch5.metrics,
-                "disturbances": disturbances.metrics,
-            },
-            "predictor": {"validation": ch5.metrics["validation"]},
-            "thesis_comparison": ch2.comparison + ch3.comparison + ch4.comparison,
+            "chapters": {key: result.metrics for key, result in results.items()},
+            "predictor": {"validation": results["ch5_predictor"].metrics["validation"]},
+            "thesis_comparison": [
+                row
+                for chapter in CHAPTERS
+                if chapter.thesis
+                for row in results[chapter.key].comparison
+            ],
             "thesis_errata": {
-                "ch2_lumped": ch2.notes,
-                "ch3_aircraft": ch3.notes,
-                "ch4_sensing": ch4.notes,
-                "ch5_predictor": ch5.notes,
+                chapter.key: results[chapter.key].notes for chapter in CHAPTERS if chapter.thesis
             },
         }
         atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
         sections = [
-            _section(
-                "Chapter 2: the 3-DOF lumped model",
-                "Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
-                "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.",
-                ch2,
-            ),
-            _section(
-                "Chapter 3: the finite-element aircraft",
-                "The thesis's UAV as a finite-element model: elastic wings on a rigid fuselage "
-                "on its elastic foundation; the thesis's step, sine and FRF cases, and the "
-                "force-to-fuselage model identified from random forces and validated on them.",
-                ch3,
-            ),
-            _section(
-                "Chapter 4: PVDF patches and the rebuilt deflection",
-                "Patch voltages from closed-form beams, a harmonic cantilever and the FE wing; "
-                "the deflection rebuilt from them by fusevib's curvature and modal methods and "
-                "by the thesis's Eqs. 4.6-4.7, side by side, with their error by patch count.",
-                ch4,
-            ),
-            _section(
-                "Chapter 5 and beyond: the fuselage predicted from 60 wing patches",
-                "The thesis's static wing cases; then the FE aircraft in turbulence and a 1-cos "
-                "gust, 30 PVDF patches per wing with a high-pass charge amplifier and noise, and "
-                "a predictor fitted on one turbulence record and validated on records it never "
-                "saw, with its inputs, lead time and design alternatives compared.",
-                ch5,
-            ),
-            _section(
-                "Beyond the thesis: atmospheric turbulence",
-                "Seeded Dryden and von Karman realisations (MIL-F-8785C, low altitude) against the "
-                "analytic spectra; the inputs of the turbulence validation of the predictor.",
-                disturbances,
-            ),
-            benchmark_section(),
+            _section(chapter.title, chapter.intro, results[chapter.key]) for chapter in CHAPTERS
         ]
+        sections.append(benchmark_section())
         document = html.page(
             "fusevib: reproducing 'Prediction of aircraft fuselage vibration'",
             f"fusevib {__version__}{' (quick run)' if quick else ''}. R. Thomas, M.S. thesis, "
