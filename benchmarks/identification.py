@@ -44,7 +44,7 @@ from fusevib.analysis.state_space import structural_state_space
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
-from fusevib.identification.simulation import simulate_model
+from fusevib.identification.simulation import discrete_response
 from fusevib.io.tables import write_columns_csv
 from fusevib.presets import thesis_3dof
 
@@ -165,7 +165,7 @@ def validation_fit(case: Case, matrices: Identified) -> float:
     if not np.all(np.isfinite(A)) or np.max(np.abs(np.linalg.eigvals(A))) >= 1.0:
         return float("nan")  # unstable: its simulation diverges
     model = StateSpaceModel(A, B, C, D, dt=case.system.dt)
-    y_hat, _ = simulate_model(model, case.u_val)
+    y_hat, _ = discrete_response(model, case.u_val)
     return float(np.mean(fit_percent(case.y_val, y_hat)))
 
 

@@ -10,7 +10,7 @@ import pytest
 
 from fusevib.core.exceptions import NotFittedError, ValidationError
 from fusevib.identification.conversion import modal_parameters
-from fusevib.identification.estimator import OrderCriterion, SubspaceID
+from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
 from fusevib.identification.metrics import compare
 from fusevib.identification.subspace import StabilityWarning, SubspaceMethod
 from fusevib.presets import thesis_3dof
@@ -212,3 +212,18 @@ def test_validation_order_grid_is_exhaustive_then_geometric() -> None:
     steps = [b / a for a, b in itertools.pairwise(tail)]
     assert all(1.2 <= r <= 1.3 for r in steps)
     assert _order_grid(5) == [1, 2, 3, 4, 5]
+
+
+def test_an_automatic_order_at_its_cap_warns(rng: np.random.Generator) -> None:
+    """Six true states, at most two allowed: the cap is said, not passed over in silence."""
+    system = random_modal_system(3, 2, 3, rng)
+    u = rng.standard_normal((4000, 2))
+    y = noisy(system.simulate(u), 40, rng)
+    with pytest.warns(OrderLimitWarning, match=r"reached its limit \(max_order = 2\)"):
+        est = SubspaceID(max_order=2).fit(u, y, dt=system.dt)
+    assert est.order_ == 2
+    # Given the order, or with room above the true order, nothing is said.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OrderLimitWarning)
+        assert SubspaceID(order=2).fit(u, y, dt=system.dt).order_ == 2
+        assert SubspaceID(max_order=12).fit(u, y, dt=system.dt).order_ == 6

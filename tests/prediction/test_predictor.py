@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import json
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fusevib.core.exceptions import NotFittedError, ValidationError
+from fusevib.core.exceptions import DimensionError, NotFittedError, ValidationError
+from fusevib.core.signals import TimeSignals
+from fusevib.identification import SubspaceID
 from fusevib.identification.subspace import StabilityWarning
+from fusevib.io.models import StoredModel, model_to_dict
 from fusevib.prediction import FuselagePredictor
 
 from ..identification.conftest import DT_3DOF_S, noisy, three_dof
@@ -92,3 +96,103 @@ def test_errors() -> None:
         ValidationError, match="fuselage: expected 100 samples like sensors, got 99"
     ):
         FuselagePredictor().fit(np.ones((100, 2)), np.ones((99, 1)), dt=0.01)
+
+
+def _signals(values: np.ndarray, names: list[str], dt: float = DT_3DOF_S) -> TimeSignals:
+    return TimeSignals(dt * np.arange(values.shape[0]), values, tuple(names))
+
+
+def test_fit_on_time_signals_takes_their_names_and_sample_time(
+    records: tuple[np.ndarray, ...],
+) -> None:
+    sensors, fuselage, sensors_val, fuselage_val = records
+    predictor = FuselagePredictor().fit(_signals(sensors, ["x1", "x3"]), _signals(fuselage, ["z"]))
+    assert predictor.model_.dt == pytest.approx(DT_3DOF_S)
+    assert predictor.model_.input_names == ("x1", "x3")
+    assert predictor.model_.output_names == ("z",)
+    # Scored on signals in another channel order: taken by name.
+    swapped = _signals(sensors_val[:, ::-1], ["x3", "x1"])
+    assert predictor.score(swapped, _signals(fuselage_val, ["z"]))["z"] > 98.0
+
+
+def test_wrong_sample_time_is_refused(
+    fitted: FuselagePredictor, records: tuple[np.ndarray, ...]
+) -> None:
+    _, _, sensors, fuselage = records
+    slow = 2 * DT_3DOF_S
+    with pytest.raises(
+        ValidationError, match=r"sensors: sampled every 0\.002 s, expected 0\.001 s"
+    ):
+        fitted.score(_signals(sensors, ["x1", "x3"], slow), _signals(fuselage, ["z"], slow))
+    with pytest.raises(ValidationError, match=r"dt: sampled every 0\.002 s, expected 0\.001 s"):
+        fitted.score(sensors, fuselage, dt=slow)
+    with pytest.raises(ValidationError, match=r"sensors\[1\]: sampled every 0.002 s"):
+        FuselagePredictor().fit(
+            [_signals(sensors, ["x1", "x3"]), _signals(sensors, ["x1", "x3"], slow)],
+            [_signals(fuselage, ["z"]), _signals(fuselage, ["z"], slow)],
+        )
+
+
+def test_wrapped_estimator_is_cloned_not_fitted(records: tuple[np.ndarray, ...]) -> None:
+    sensors, fuselage, _, _ = records
+    estimator = SubspaceID(order=2, feedthrough=True, noise_model=False)
+    predictor = FuselagePredictor(estimator=estimator).fit(sensors, fuselage, dt=DT_3DOF_S)
+    assert predictor.order_ == 2
+    assert predictor.estimator_ is not estimator
+    assert not hasattr(estimator, "model_")
+
+
+def test_step_checks_its_input(fitted: FuselagePredictor) -> None:
+    fitted.reset()
+    with pytest.raises(
+        DimensionError, match=r"sample: expected shape \(2,\), one value per sensor"
+    ):
+        fitted.step(1.0)
+    with pytest.raises(DimensionError, match=r"got shape \(3,\)"):
+        fitted.step(np.zeros(3))
+    with pytest.raises(
+        ValidationError, match="sample: expected finite values, got nan for sensor 'x3'"
+    ):
+        fitted.step(np.array([0.0, np.nan]))
+    # The documented opt-out skips the checks: NaN then propagates.
+    assert np.isnan(fitted.step(np.array([0.0, np.nan]), check=False)).all()
+    fitted.reset()
+
+
+def test_reads_the_first_file_format(
+    tmp_path: Path, fitted: FuselagePredictor, records: tuple[np.ndarray, ...]
+) -> None:
+    """A ``fusevib.predictor/1`` file (flat estimator parameters) still loads."""
+    path = tmp_path / "old.json"
+    old = {
+        "format": "fusevib.predictor/1",
+        "tool": "fusevib 0.1.0",
+        "lead_samples": 0,
+        "lead_time_s": 0.0,
+        "fit_percent_training": fitted.fit_percent_,
+        "parameters": {
+            "order": "auto",
+            "method": "moesp",
+            "horizon": None,
+            "max_order": 30,
+            "lead_samples": 0,
+            "feedthrough": True,
+            "order_criterion": "singular-values",
+        },
+        "model": model_to_dict(StoredModel(model=fitted.model_)),
+    }
+    path.write_text(json.dumps(old), encoding="utf-8")
+    loaded = FuselagePredictor.load(path)
+    _, _, sensors, _ = records
+    assert np.array_equal(loaded.predict(sensors[:200]), fitted.predict(sensors[:200]))
+    assert loaded.estimator is not None
+    assert loaded.estimator.get_params()["noise_model"] is False
+
+
+def test_load_errors_name_the_file(tmp_path: Path) -> None:
+    with pytest.raises(ValidationError, match=r"predictor file .*missing\.json. does not exist"):
+        FuselagePredictor.load(tmp_path / "missing.json")
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "something"}', encoding="utf-8")
+    with pytest.raises(ValidationError, match=r"predictor file bad\.json: expected format"):
+        FuselagePredictor.load(bad)

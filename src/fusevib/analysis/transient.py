@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from fusevib.core.discrete import discrete_response
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.recursion import OutputPropagator, propagate, propagate_outputs
 from fusevib.core.signals import TimeSignals
@@ -86,12 +87,12 @@ def discretize(model: StateSpaceModel, dt: float, hold: Hold = Hold.ZOH) -> Stat
 
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
-    """Outputs and states of a simulation.
+    """Outputs and states of a simulation (as python-control's ``TimeResponseData``).
 
     Attributes
     ----------
     outputs : TimeSignals
-        ``y``, shape (n_samples, n_outputs), named after the model's outputs.
+        ``y``, shape (n_samples, n_outputs), named after the model's outputs, with its units.
     states : ndarray, shape (n_samples, n_states), or None
         The (physical) state ``x`` at every sample; None when not asked for
         (``simulate(..., states=False)``).
@@ -99,6 +100,11 @@ class SimulationResult:
 
     outputs: TimeSignals
     states: FloatArray | None
+
+    @property
+    def time(self) -> FloatArray:
+        """Sample times (s), shape (n_samples,)."""
+        return self.outputs.time
 
 
 def _transition(
@@ -175,7 +181,10 @@ def simulate(
     x0: ArrayInput | None = None,
     states: bool = True,
 ) -> SimulationResult:
-    """Simulate ``model`` for the sampled ``inputs``.
+    """Simulate ``model`` for the sampled ``inputs``: the one simulation entry point.
+
+    Continuous models are discretised exactly for the chosen ``hold``; discrete models (an
+    identified model, a predictor's) run as they are. Both return one result type.
 
     Parameters
     ----------
@@ -215,13 +224,14 @@ def simulate(
         raise ValidationError("inputs: expected at least one sample, got none")
     x_init = np.zeros(model.n_states) if x0 is None else as_vector(x0, "x0", length=model.n_states)
     step, Phi, G = _transition(model, dt, hold)
-    pairs = _pairs(u)
     x: FloatArray | None = None
-    if states:
-        x = propagate(Phi, pairs @ G.T, x_init)
+    if model.is_discrete and states:  # the kernel the identification loops use
+        y, x = discrete_response(model, u, x0)
+    elif states:
+        x = propagate(Phi, _pairs(u) @ G.T, x_init)
         y = x @ model.C.T + u @ model.D.T
     else:
-        y = propagate_outputs(Phi, pairs, G, model.C, x_init) + u @ model.D.T
+        y = propagate_outputs(Phi, _pairs(u), G, model.C, x_init) + u @ model.D.T
     time = t0 + step * np.arange(u.shape[0], dtype=float)
     outputs = TimeSignals(time=time, values=y, names=model.output_names, units=model.output_units)
     return SimulationResult(outputs=outputs, states=x)

@@ -15,13 +15,13 @@ if TYPE_CHECKING:
         modal_parameters,
         to_continuous,
     )
-    from fusevib.identification.estimator import OrderCriterion, SubspaceID
+    from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
     from fusevib.identification.frequency import FrequencyIdentification, identify_frf
     from fusevib.identification.initial_state import estimate_initial_state
     from fusevib.identification.metrics import Comparison, compare, fit_percent
     from fusevib.identification.pem import Criterion, Refinement, refine
     from fusevib.identification.preprocessing import Trend, detrend, resample
-    from fusevib.identification.simulation import predict_model, simulate_model
+    from fusevib.identification.simulation import predict_model
     from fusevib.identification.subspace import StabilityWarning, SubspaceMethod
 
 _HOMES = {
@@ -30,6 +30,7 @@ _HOMES = {
     "modal_parameters": "conversion",
     "to_continuous": "conversion",
     "OrderCriterion": "estimator",
+    "OrderLimitWarning": "estimator",
     "SubspaceID": "estimator",
     "FrequencyIdentification": "frequency",
     "identify_frf": "frequency",
@@ -44,7 +45,6 @@ _HOMES = {
     "detrend": "preprocessing",
     "resample": "preprocessing",
     "predict_model": "simulation",
-    "simulate_model": "simulation",
     "StabilityWarning": "subspace",
     "SubspaceMethod": "subspace",
 }
@@ -56,6 +56,7 @@ __all__ = [
     "FrequencyIdentification",
     "ModalParameters",
     "OrderCriterion",
+    "OrderLimitWarning",
     "Refinement",
     "StabilityWarning",
     "SubspaceID",
@@ -70,7 +71,6 @@ __all__ = [
     "predict_model",
     "refine",
     "resample",
-    "simulate_model",
     "to_continuous",
 ]
 

@@ -15,13 +15,14 @@ from typing import Any, Literal
 
 import numpy as np
 
-from fusevib.core.exceptions import NotFittedError, ValidationError
+from fusevib.core.base import BaseEstimator, check_is_fitted
+from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar
 from fusevib.identification.experiments import Experiments, as_experiments
 from fusevib.identification.initial_state import estimate_initial_state
 from fusevib.identification.metrics import fit_percent
-from fusevib.identification.simulation import simulate_model
+from fusevib.identification.simulation import discrete_response
 from fusevib.identification.subspace import (
     Projection,
     StabilityWarning,
@@ -31,6 +32,10 @@ from fusevib.identification.subspace import (
     project,
     realise,
 )
+
+
+class OrderLimitWarning(UserWarning):
+    """``order="auto"`` chose the largest order it was allowed: the true order may be higher."""
 
 
 class OrderCriterion(enum.Enum):
@@ -78,11 +83,11 @@ def _positive_int(value: Any, name: str) -> int:
     return int(value)
 
 
-class SubspaceID:
+class SubspaceID(BaseEstimator):
     """Subspace identification of a discrete-time innovation-form state-space model.
 
-    Parameters (keyword-only)
-    -------------------------
+    Parameters
+    ----------
     order : int or "auto", default "auto"
         Model order, or chosen automatically (see ``order_criterion``).
     method : SubspaceMethod or str, default MOESP
@@ -148,24 +153,6 @@ class SubspaceID:
         self.stable = stable
         self.order_criterion = order_criterion
 
-    # -------------------------------------------------------------- parameters
-    def get_params(self) -> dict[str, Any]:
-        """The constructor parameters (as scikit-learn's ``get_params``)."""
-        return {
-            name: getattr(self, name)
-            for name in (
-                "order",
-                "method",
-                "horizon",
-                "max_order",
-                "feedthrough",
-                "noise_model",
-                "estimate_x0",
-                "stable",
-                "order_criterion",
-            )
-        }
-
     def _checked(
         self,
     ) -> tuple[int | None, SubspaceMethod, int | None, int | None, int, OrderCriterion]:
@@ -223,7 +210,8 @@ class SubspaceID:
         order, method, past, future, largest, criterion = self._checked()
         step = as_scalar(dt, "dt", positive=True, unit="s")
         data = as_experiments(u, y, input_names=input_names, output_names=output_names)
-        if order is None and future is not None:  # the horizon bounds the orders to try
+        automatic = order is None
+        if automatic and future is not None:  # the horizon bounds the orders to try
             largest = max(1, min(largest, future * data.n_outputs - 1))
         validation: dict[int, float] | None = None
         if order is None and criterion is OrderCriterion.VALIDATION:
@@ -237,6 +225,18 @@ class SubspaceID:
                 largest,
             )
         estimate = self._realise(data, projection, order)
+        if automatic and estimate.order >= largest:
+            limit = (
+                f"max_order = {largest}"
+                if largest == self.max_order
+                else f"{largest}, the most the horizon's {projection.future} future rows allow"
+            )
+            warnings.warn(
+                f"order: the automatic order reached its limit ({limit}); the data may hold "
+                "more states than that: raise max_order (or the horizon) to let it choose",
+                OrderLimitWarning,
+                stacklevel=2,
+            )
         self.model_ = _physical_model(
             estimate, data, step, input_names, output_names, input_units, output_units
         )
@@ -250,7 +250,7 @@ class SubspaceID:
         self.method_ = method
         u0 = data.u[0] * data.u_scale
         y0 = data.y[0] * data.y_scale
-        y_hat, _ = simulate_model(self.model_, u0, estimate.x0[0])
+        y_hat, _ = discrete_response(self.model_, u0, estimate.x0[0])
         self.fit_percent_ = dict(
             zip(self.model_.output_names, map(float, fit_percent(y0, y_hat)), strict=True)
         )
@@ -310,7 +310,7 @@ class SubspaceID:
                 )
             model = StateSpaceModel(est.A, est.B, est.C, est.D, dt=1.0)
             x0 = estimate_initial_state(model, held_u, held_y)
-            y_hat, _ = simulate_model(model, held_u, x0)
+            y_hat, _ = discrete_response(model, held_u, x0)
             fits[candidate] = float(np.mean(fit_percent(held_y, y_hat)))
 
         def smallest_good() -> int:
@@ -329,15 +329,12 @@ class SubspaceID:
 
     # ----------------------------------------------------------------- use
     def _fitted(self) -> StateSpaceModel:
-        if not hasattr(self, "model_"):
-            raise NotFittedError(
-                "This SubspaceID instance is not fitted yet; call fit(u, y, dt=...) first"
-            )
+        check_is_fitted(self, "fit(u, y, dt=...)")
         return self.model_
 
     def predict(self, u: ArrayInput, *, x0: ArrayInput | None = None) -> FloatArray:
         """Simulated outputs for inputs ``u`` (n_samples, n_inputs), from ``x0`` (default 0)."""
-        y_hat, _ = simulate_model(self._fitted(), u, x0)
+        y_hat, _ = discrete_response(self._fitted(), u, x0)
         return y_hat
 
     def score(self, u: ArrayInput, y: ArrayInput) -> float:

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray
 from fusevib.identification.linalg import lstsq
-from fusevib.identification.simulation import io_arrays, propagate, simulate_model
+from fusevib.identification.simulation import discrete_response, io_arrays
 
 
 def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput) -> FloatArray:
@@ -27,7 +28,7 @@ def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput)
     ndarray, shape (n_states,)
     """
     u_arr, y_arr = io_arrays(model, u, y)
-    y_zero, _ = simulate_model(model, u_arr)
+    y_zero, _ = discrete_response(model, u_arr)
     n, N = model.n_states, u_arr.shape[0]
     # Free response to each unit initial state: x[k] = A^k e_r, y = C x.
     free = np.empty((N, model.n_outputs, n))

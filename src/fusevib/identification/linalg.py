@@ -29,8 +29,10 @@ def robust_cholesky(gram: FloatArray, *, lower: bool = True) -> FloatArray:
         except np.linalg.LinAlgError:
             continue
     raise ValidationError(
-        "data: the data matrix is singular (inputs not persistently exciting, or channels that "
-        "are copies of each other)"
+        "data: the data matrix is singular: the inputs are not persistently exciting, or some "
+        "channels are exact combinations of others. Noise-free simulated data do this when "
+        "many channels see a few states (60 patches, 10 modes): add measurement noise (for "
+        "patches, MeasurementChain(snr_db=40)) or keep fewer channels"
     )
 
 

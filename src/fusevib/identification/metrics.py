@@ -14,7 +14,7 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 from fusevib.identification.initial_state import estimate_initial_state
-from fusevib.identification.simulation import io_arrays, predict_model, simulate_model
+from fusevib.identification.simulation import discrete_response, io_arrays, predict_model
 
 
 def fit_percent(y: ArrayInput, y_hat: ArrayInput) -> FloatArray:
@@ -100,7 +100,7 @@ def compare(
     else:
         start = np.zeros(model.n_states)
     if steps is None:
-        y_hat, _ = simulate_model(model, u_arr, start)
+        y_hat, _ = discrete_response(model, u_arr, start)
     else:
         if model.K is None:
             raise ValidationError(

@@ -32,10 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from fusevib.core.exceptions import ModelError, ValidationError
+from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 from fusevib.identification.experiments import as_records
-from fusevib.identification.simulation import propagate
 
 
 class Criterion(enum.Enum):

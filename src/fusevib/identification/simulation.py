@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from fusevib.core.discrete import _discrete, discrete_response
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 
-__all__ = ["io_arrays", "predict_model", "propagate", "simulate_model"]
+__all__ = ["discrete_response", "io_arrays", "predict_model"]
 
 
 def io_arrays(
@@ -31,40 +32,6 @@ def io_arrays(
             f"y: expected {u_arr.shape[0]} samples like u, got {y_arr.shape[0]} samples"
         )
     return u_arr, y_arr
-
-
-def _discrete(model: StateSpaceModel) -> None:
-    if model.dt is None:
-        raise ValidationError("model: expected a discrete-time model (dt set), got continuous time")
-
-
-def simulate_model(
-    model: StateSpaceModel, u: ArrayInput, x0: ArrayInput | None = None
-) -> tuple[FloatArray, FloatArray]:
-    """Simulate a discrete-time model (innovations set to zero).
-
-    Parameters
-    ----------
-    model : StateSpaceModel
-        Discrete-time model.
-    u : array_like, shape (n_samples, n_inputs)
-        Inputs, in the model's input units.
-    x0 : array_like, shape (n_states,), optional
-        Initial state; zero by default.
-
-    Returns
-    -------
-    y : ndarray, shape (n_samples, n_outputs)
-        Simulated outputs.
-    x : ndarray, shape (n_samples, n_states)
-        State trajectory.
-    """
-    _discrete(model)
-    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
-    start = None if x0 is None else as_vector(x0, "x0", length=model.n_states)
-    x = propagate(model.A, u_arr @ model.B.T, start)
-    y: FloatArray = x @ model.C.T + u_arr @ model.D.T
-    return y, x
 
 
 def predict_model(
@@ -103,7 +70,7 @@ def predict_model(
     if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
         raise ValidationError(f"steps: expected an integer >= 1, got {steps!r}")
     u_arr, y_arr = io_arrays(model, u, y)
-    y_sim, x_sim = simulate_model(model, u_arr, x0)
+    y_sim, x_sim = discrete_response(model, u_arr, x0)
     if model.K is None:
         return y_sim
     A, B, C, D, K = model.A, model.B, model.C, model.D, model.K

@@ -1,5 +1,5 @@
 """Prediction: fuselage motion from wing sensors, in batches or one sample at a time."""
 
-from fusevib.prediction.predictor import FUSELAGE_DOFS, FuselagePredictor
+from fusevib.prediction.predictor import FuselagePredictor, default_estimator
 
-__all__ = ["FUSELAGE_DOFS", "FuselagePredictor"]
+__all__ = ["FuselagePredictor", "default_estimator"]

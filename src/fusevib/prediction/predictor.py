@@ -1,128 +1,109 @@
 """``FuselagePredictor``: wing sensors in, fuselage translations and rotations out.
 
 A discrete-time state-space model from the sensor channels (patch voltages, or deflections
-rebuilt from them) to the fuselage degrees of freedom, identified with
-:class:`~fusevib.identification.estimator.SubspaceID`. With a lead of ``L`` samples the model is
-fitted to predict ``y[k + L]`` from the sensors up to ``k`` (to cover an actuator's latency);
+rebuilt from them) to the fuselage degrees of freedom, identified by a wrapped estimator
+(:class:`~fusevib.identification.SubspaceID` by default, as scikit-learn's
+``TransformedTargetRegressor`` wraps its ``regressor``). With a lead of ``L`` samples the model
+is fitted to predict ``y[k + L]`` from the sensors up to ``k`` (to cover an actuator's latency);
 the lead costs accuracy, which :meth:`FuselagePredictor.score` reports.
 
-Use it on a batch (:meth:`predict`) or one sample at a time on board (:meth:`step`); both run
-the same recursion ``y[k] = C x[k] + D u[k]``, ``x[k+1] = A x[k] + B u[k]`` and agree to rounding.
+Use it on a batch (:meth:`~FuselagePredictor.predict`) or one sample at a time on board
+(:meth:`~FuselagePredictor.step`); both run the same recursion
+``y[k] = C x[k] + D u[k]``, ``x[k+1] = A x[k] + B u[k]`` and agree to rounding.
 """
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Sequence
-from pathlib import Path
-from typing import Any, Literal
 
 import numpy as np
 
-from fusevib import __version__
-from fusevib.core.exceptions import NotFittedError, ValidationError
+from fusevib.core.base import BaseEstimator, check_is_fitted, clone
+from fusevib.core.exceptions import DimensionError, ValidationError
+from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
+from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
-from fusevib.identification.estimator import OrderCriterion, SubspaceID
-from fusevib.identification.experiments import as_records
+from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
-from fusevib.identification.simulation import simulate_model
-from fusevib.identification.subspace import SubspaceMethod
-from fusevib.io.atomic import atomic_write_text
-from fusevib.io.models import StoredModel, model_from_dict, model_to_dict
-
-#: The fuselage reference point's translations (m) and rotations (rad).
-FUSELAGE_DOFS = ("x", "y", "z", "rx", "ry", "rz")
-FUSELAGE_UNITS = ("m", "m", "m", "rad", "rad", "rad")
-FORMAT = "fusevib.predictor/1"
+from fusevib.identification.simulation import discrete_response
+from fusevib.prediction.records import Records, check_sample_time, gather
 
 
-class FuselagePredictor:
+def default_estimator() -> SubspaceID:
+    """The estimator a :class:`FuselagePredictor` uses when given none.
+
+    ``SubspaceID(max_order=30, feedthrough=True, noise_model=False)``: the sensors and the
+    fuselage respond to the same loads at the same instant (a direct term ``D``), and the
+    predictor runs on the sensors alone, so it needs no innovation gain.
+    """
+    return SubspaceID(max_order=30, feedthrough=True, noise_model=False)
+
+
+class FuselagePredictor(BaseEstimator):
     """Predict the fuselage's motion from wing sensors.
 
-    Parameters (keyword-only)
-    -------------------------
-    order : int or "auto", default "auto"
-        Model order.
-    method : SubspaceMethod or str, default MOESP
-    horizon : int, optional
-        Subspace horizon (samples); ARX + AIC by default.
-    max_order : int, default 30
-        Largest order "auto" considers.
+    Parameters
+    ----------
+    estimator : SubspaceID, optional
+        Identifies the sensors -> fuselage model; cloned by ``fit``, so the one given stays
+        unfitted. Default: :func:`default_estimator`.
     lead_samples : int, default 0
         Predict ``lead_samples`` ahead (``y[k + lead]`` from sensors up to ``k``).
-    feedthrough : bool, default True
-        Direct sensor-to-output term (sensors and fuselage respond together).
-    order_criterion : OrderCriterion or str, default SINGULAR_VALUES
-        How ``order="auto"`` chooses (``"validation"``: held-out simulation fit).
 
     Attributes
     ----------
+    estimator_ : SubspaceID
+        The fitted clone of ``estimator``.
     model_ : StateSpaceModel
         Sensors -> fuselage model (discrete, ``dt``).
+    order_ : int
+        Its number of states.
     lead_samples_ : int
     lead_time_s_ : float
+        The lead in seconds.
     fit_percent_ : dict of str to float
-        Fit on the training data.
+        Fit on the training data (first record).
+
+    Examples
+    --------
+    >>> predictor = FuselagePredictor(estimator=SubspaceID(order=8))  # doctest: +SKIP
+    >>> predictor.fit(flight.sensors, flight.fuselage).score(other.sensors, other.fuselage)
+    ...                                                               # doctest: +SKIP
     """
 
-    def __init__(
-        self,
-        *,
-        order: int | Literal["auto"] = "auto",
-        method: SubspaceMethod | str = SubspaceMethod.MOESP,
-        horizon: int | None = None,
-        max_order: int = 30,
-        lead_samples: int = 0,
-        feedthrough: bool = True,
-        order_criterion: OrderCriterion | str = OrderCriterion.SINGULAR_VALUES,
-    ) -> None:
-        self.order = order
-        self.method = method
-        self.horizon = horizon
-        self.max_order = max_order
+    def __init__(self, *, estimator: SubspaceID | None = None, lead_samples: int = 0) -> None:
+        self.estimator = estimator
         self.lead_samples = lead_samples
-        self.feedthrough = feedthrough
-        self.order_criterion = order_criterion
-
-    def get_params(self) -> dict[str, Any]:
-        """Constructor parameters."""
-        return {
-            "order": self.order,
-            "method": self.method,
-            "horizon": self.horizon,
-            "max_order": self.max_order,
-            "lead_samples": self.lead_samples,
-            "feedthrough": self.feedthrough,
-            "order_criterion": self.order_criterion,
-        }
 
     # ------------------------------------------------------------------ fit
     def fit(
         self,
-        sensors: ArrayInput | Sequence[ArrayInput],
-        fuselage: ArrayInput | Sequence[ArrayInput],
+        sensors: TimeSignals | ArrayInput | Sequence[TimeSignals | ArrayInput],
+        fuselage: TimeSignals | ArrayInput | Sequence[TimeSignals | ArrayInput],
         *,
-        dt: float,
+        dt: float | None = None,
         sensor_names: Sequence[str] = (),
-        output_names: Sequence[str] = FUSELAGE_DOFS,
+        output_names: Sequence[str] = (),
         sensor_units: Sequence[str] = (),
-        output_units: Sequence[str] | None = None,
+        output_units: Sequence[str] = (),
     ) -> FuselagePredictor:
-        """Identify the sensors -> fuselage model.
+        """Identify the sensors -> fuselage model from one record or several (load cases).
 
         Parameters
         ----------
-        sensors : array_like (n_samples, n_sensors), or a list of them (one per load case)
+        sensors : TimeSignals or array_like (n_samples, n_sensors), or a list of them
             Sensor signals (V for patch voltages, m for rebuilt deflections).
-        fuselage : array_like (n_samples, n_outputs), or a list of them
-            Fuselage motion (default outputs x, y, z in m and rx, ry, rz in rad).
-        dt : float
-            Sample time (s).
-        sensor_names, output_names, sensor_units, output_units : sequence of str
-            Channel names and units, stored with the model. The default output names and
-            units (x, y, z in m; rx, ry, rz in rad) apply to six outputs.
+        fuselage : TimeSignals or array_like (n_samples, n_outputs), or a list of them
+            Fuselage motion (m, rad), one record per sensor record.
+        dt : float, optional
+            Sample time (s). Taken from the records when they are :class:`TimeSignals`
+            (then, if given, it must agree); required for plain arrays.
+        sensor_names, output_names, sensor_units, output_units : sequence of str, optional
+            Channel names and units, stored with the model; by default those of the
+            :class:`TimeSignals`, or for six plain-array outputs the fuselage DOFs
+            ``x, y, z`` (m) and ``rx, ry, rz`` (rad).
 
         Returns
         -------
@@ -131,52 +112,48 @@ class FuselagePredictor:
         lead = self.lead_samples
         if isinstance(lead, bool) or not isinstance(lead, int | np.integer) or lead < 0:
             raise ValidationError(f"lead_samples: expected a non-negative integer, got {lead!r}")
-        us = [as_signal_array(u, "sensors") for u in as_records(sensors, "sensors")]
-        ys = [as_signal_array(y, "fuselage") for y in as_records(fuselage, "fuselage")]
-        if len(us) != len(ys):
+        u = gather(sensors, "sensors", dt)
+        y = gather(fuselage, "fuselage", dt)
+        if len(u.values) != len(y.values):
             raise ValidationError(
-                f"fuselage: expected {len(us)} records like sensors, got {len(ys)}"
+                f"fuselage: expected {len(u.values)} records like sensors, got {len(y.values)}"
             )
-        for u, y in zip(us, ys, strict=True):
-            if u.shape[0] != y.shape[0]:
+        for k, (uk, yk) in enumerate(zip(u.values, y.values, strict=True)):
+            which = f" (record {k + 1})" if len(u.values) > 1 else ""
+            if uk.shape[0] != yk.shape[0]:
                 raise ValidationError(
-                    f"fuselage: expected {u.shape[0]} samples like sensors, got {y.shape[0]}"
+                    f"fuselage{which}: expected {uk.shape[0]} samples like sensors, "
+                    f"got {yk.shape[0]}"
                 )
-            if u.shape[0] <= lead:
-                raise ValidationError(f"lead_samples: {lead} is not shorter than the record")
-        shifted_u = [u[: u.shape[0] - lead] for u in us]
-        shifted_y = [y[lead:] for y in ys]
-        step = as_scalar(dt, "dt", positive=True, unit="s")
-        n_out = ys[0].shape[1]
-        names = tuple(output_names)
-        if names == FUSELAGE_DOFS and n_out != len(FUSELAGE_DOFS):  # defaults fit 6 outputs only
-            names = ()
-        if output_units is None:
-            units: tuple[str, ...] = FUSELAGE_UNITS if names == FUSELAGE_DOFS else ()
-        else:
-            units = tuple(output_units)
-        estimator = SubspaceID(
-            order=self.order,
-            method=self.method,
-            horizon=self.horizon,
-            max_order=self.max_order,
-            feedthrough=self.feedthrough,
-            noise_model=False,
-            order_criterion=self.order_criterion,
-        ).fit(
+            if uk.shape[0] <= lead:
+                raise ValidationError(
+                    f"lead_samples: {lead} is not shorter than the record{which} "
+                    f"({uk.shape[0]} samples)"
+                )
+        step = _common_dt(u, y, dt)
+        shifted_u = [uk[: uk.shape[0] - lead] for uk in u.values]
+        shifted_y = [yk[lead:] for yk in y.values]
+        names, units = _output_labels(y, output_names, output_units)
+        estimator = default_estimator() if self.estimator is None else clone(self.estimator)
+        if not isinstance(estimator, SubspaceID):
+            raise ValidationError(
+                f"estimator: expected a SubspaceID, got {type(self.estimator).__name__}"
+            )
+        estimator.fit(
             shifted_u,
             shifted_y,
             dt=step,
-            input_names=sensor_names,
+            input_names=tuple(sensor_names) or u.names,
             output_names=names,
-            input_units=sensor_units,
+            input_units=tuple(sensor_units) or u.units,
             output_units=units,
         )
+        self.estimator_ = estimator
         self.model_ = estimator.model_
         self.lead_samples_ = int(lead)
         self.lead_time_s_ = lead * step
         self.order_ = estimator.order_
-        y_hat, _ = simulate_model(self.model_, shifted_u[0], estimator.x0_[0])
+        y_hat, _ = discrete_response(self.model_, shifted_u[0], estimator.x0_[0])
         self.fit_percent_ = dict(
             zip(self.model_.output_names, map(float, fit_percent(shifted_y[0], y_hat)), strict=True)
         )
@@ -191,20 +168,52 @@ class FuselagePredictor:
         self.reset()
 
     def _fitted(self) -> StateSpaceModel:
-        if not hasattr(self, "model_"):
-            raise NotFittedError(
-                "This FuselagePredictor is not fitted yet; call fit(sensors, fuselage, dt=...) or load()"
-            )
+        check_is_fitted(self, "fit(sensors, fuselage) or FuselagePredictor.load(path)")
         return self.model_
 
+    def _inputs(self, sensors: TimeSignals | ArrayInput, dt: float | None) -> FloatArray:
+        """Sensor samples in the model's channel order, the sample time checked."""
+        model = self._fitted()
+        assert model.dt is not None
+        if isinstance(sensors, TimeSignals):
+            check_sample_time(sensors.dt, model.dt, "sensors")
+            if set(model.input_names) <= set(sensors.names):
+                return sensors.select(model.input_names).values
+            sensors = sensors.values
+        if dt is not None:
+            check_sample_time(dt, model.dt, "dt")
+        return as_signal_array(sensors, "sensors", n_channels=model.n_inputs)
+
     # -------------------------------------------------------------- use
-    def predict(self, sensors: ArrayInput, *, x0: ArrayInput | None = None) -> FloatArray:
-        """Predictions for a batch: row ``k`` is the fuselage at ``k + lead`` (n_samples, n_outputs)."""
-        y_hat, _ = simulate_model(self._fitted(), sensors, x0)
+    def predict(
+        self,
+        sensors: TimeSignals | ArrayInput,
+        *,
+        x0: ArrayInput | None = None,
+        dt: float | None = None,
+    ) -> FloatArray:
+        """Predictions for a batch of sensor samples.
+
+        Parameters
+        ----------
+        sensors : TimeSignals or array_like, shape (n_samples, n_sensors)
+            Sensor samples. A :class:`TimeSignals` must be sampled at the model's ``dt``; its
+            channels are taken by the model's sensor names when it has them all.
+        x0 : array_like, shape (n_states,), optional
+            Initial state (zero by default).
+        dt : float, optional
+            Sample time (s) of plain-array ``sensors``, checked against the model's.
+
+        Returns
+        -------
+        ndarray, shape (n_samples, n_outputs)
+            Row ``k`` is the fuselage at sample ``k + lead_samples_``.
+        """
+        y_hat, _ = discrete_response(self._fitted(), self._inputs(sensors, dt), x0)
         return y_hat
 
     def reset(self, x0: ArrayInput | None = None) -> None:
-        """Start streaming from state ``x0`` (zero by default)."""
+        """Start streaming from state ``x0`` (n_states,), zero by default."""
         model = self._fitted()
         self._state = (
             np.zeros(model.n_states)
@@ -212,9 +221,39 @@ class FuselagePredictor:
             else np.array(as_vector(x0, "x0", length=model.n_states))
         )
 
-    def step(self, sample: ArrayInput) -> FloatArray:
-        """One sample in (n_sensors,), one prediction out (n_outputs,): for streaming on board."""
-        self._fitted()
+    def step(self, sample: ArrayInput, *, check: bool = True) -> FloatArray:
+        """One sample in, one prediction out: the on-board recursion.
+
+        Parameters
+        ----------
+        sample : array_like, shape (n_sensors,)
+            The sensors at this instant, in the model's input order and units.
+        check : bool, default True
+            Check the sample's shape and that it is finite. ``check=False`` skips this (about
+            a microsecond per call) for a hot loop whose samples are known good: a wrong
+            shape then raises numpy's error or broadcasts, and NaN propagates into the state.
+
+        Returns
+        -------
+        ndarray, shape (n_outputs,)
+            The fuselage ``lead_samples_`` ahead. The array is overwritten by the next call:
+            copy it to keep it.
+        """
+        if check:
+            self._fitted()
+            values = np.asarray(sample, dtype=float)
+            if values.shape != (self._buffer.size - self._n,):
+                raise DimensionError(
+                    f"sample: expected shape ({self._buffer.size - self._n},), one value per "
+                    f"sensor, got shape {values.shape}"
+                )
+            if not np.all(np.isfinite(values)):
+                bad = int(np.flatnonzero(~np.isfinite(values))[0])
+                raise ValidationError(
+                    f"sample: expected finite values, got {values[bad]} for sensor "
+                    f"{self.model_.input_names[bad]!r}"
+                )
+            sample = values
         buffer = self._buffer
         buffer[: self._n] = self._state
         buffer[self._n :] = sample
@@ -223,24 +262,79 @@ class FuselagePredictor:
         out: FloatArray = result[self._n :]
         return out
 
-    def score(self, sensors: ArrayInput, fuselage: ArrayInput) -> dict[str, float]:
-        """Fit (%) per output of the predictions against the measured fuselage, lead included."""
+    def score(
+        self,
+        sensors: TimeSignals | ArrayInput,
+        fuselage: TimeSignals | ArrayInput,
+        *,
+        dt: float | None = None,
+    ) -> dict[str, float]:
+        """Fit (%) per output of the predictions against the measured fuselage, lead included.
+
+        Parameters
+        ----------
+        sensors : TimeSignals or array_like, shape (n_samples, n_sensors)
+            Sensor samples (see :meth:`predict`).
+        fuselage : TimeSignals or array_like, shape (n_samples, n_outputs)
+            The measured fuselage motion over the same samples; a :class:`TimeSignals` gives
+            its channels by the model's output names when it has them all.
+        dt : float, optional
+            Sample time (s) of plain-array records, checked against the model's.
+
+        Returns
+        -------
+        dict of str to float
+            NRMSE fit ``100 (1 - ||y - yhat|| / ||y - mean(y)||)`` by output name.
+        """
         model = self._fitted()
-        u = as_signal_array(sensors, "sensors", n_channels=model.n_inputs)
+        u = self._inputs(sensors, dt)
+        if isinstance(fuselage, TimeSignals):
+            assert model.dt is not None
+            check_sample_time(fuselage.dt, model.dt, "fuselage")
+            if set(model.output_names) <= set(fuselage.names):
+                fuselage = fuselage.select(model.output_names).values
+            else:
+                fuselage = fuselage.values
         y = as_signal_array(fuselage, "fuselage", n_channels=model.n_outputs)
+        if y.shape[0] != u.shape[0]:
+            raise ValidationError(
+                f"fuselage: expected {u.shape[0]} samples like sensors, got {y.shape[0]}"
+            )
         lead = self.lead_samples_
-        y_hat = self.predict(u[: u.shape[0] - lead])
+        if u.shape[0] <= lead:
+            raise ValidationError(
+                f"sensors: {u.shape[0]} samples is not longer than the lead ({lead} samples)"
+            )
+        y_hat, _ = discrete_response(model, u[: u.shape[0] - lead])
         fits = fit_percent(y[lead:], y_hat)
         return dict(zip(model.output_names, map(float, fits), strict=True))
 
+    # -------------------------------------------------------------- models and files
     @classmethod
     def from_model(cls, model: StateSpaceModel, *, lead_samples: int = 0) -> FuselagePredictor:
-        """Wrap an existing discrete-time sensors -> fuselage model (e.g. identified elsewhere)."""
+        """Wrap an existing discrete-time sensors -> fuselage model (e.g. identified elsewhere).
+
+        Parameters
+        ----------
+        model : StateSpaceModel
+            Discrete-time model (``dt`` set).
+        lead_samples : int, default 0
+            How far ahead its outputs are (samples).
+
+        Returns
+        -------
+        FuselagePredictor
+            Ready to ``predict``, ``step`` and ``save``.
+        """
         if model.dt is None:
             raise ValidationError(
                 "model: expected a discrete-time model (dt set), got continuous time"
             )
-        predictor = cls(order=model.n_states, lead_samples=lead_samples)
+        if isinstance(lead_samples, bool) or not isinstance(lead_samples, int) or lead_samples < 0:
+            raise ValidationError(
+                f"lead_samples: expected a non-negative integer, got {lead_samples!r}"
+            )
+        predictor = cls(lead_samples=lead_samples)
         predictor.model_ = model
         predictor.lead_samples_ = int(lead_samples)
         predictor.lead_time_s_ = lead_samples * model.dt
@@ -249,44 +343,59 @@ class FuselagePredictor:
         predictor._prepare()
         return predictor
 
-    # -------------------------------------------------------------- files
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form: the model (``fusevib.statespace/1``) plus the lead."""
-        return {
-            "format": FORMAT,
-            "tool": f"fusevib {__version__}",
-            "lead_samples": self.lead_samples_,
-            "lead_time_s": self.lead_time_s_,
-            "fit_percent_training": self.fit_percent_,
-            "parameters": {
-                k: (v.value if hasattr(v, "value") else v) for k, v in self.get_params().items()
-            },
-            "model": model_to_dict(StoredModel(model=self._fitted())),
-        }
-
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Write the predictor as JSON, atomically."""
-        atomic_write_text(path, json.dumps(self.to_dict(), indent=1) + "\n")
+        """Write the predictor as JSON (``fusevib.predictor/2``), atomically.
+
+        Parameters
+        ----------
+        path : path-like
+            The file to write.
+        """
+        from fusevib.prediction.predictor_file import save_predictor
+
+        save_predictor(self, path)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> FuselagePredictor:
-        """Read a predictor written by :meth:`save`."""
-        source = Path(path)
-        if not source.is_file():
-            raise ValidationError(f"PREDICTOR: file {str(source)!r} does not exist")
-        try:
-            content = json.loads(source.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise ValidationError(f"PREDICTOR: {source.name} is not valid JSON: {exc}") from None
-        if not isinstance(content, dict) or content.get("format") != FORMAT:
-            raise ValidationError(f"PREDICTOR: {source.name}: expected format {FORMAT!r}")
-        params = dict(content.get("parameters", {}))
-        predictor = cls(**params)
-        stored = model_from_dict(content["model"], f"PREDICTOR: {source.name}")
-        predictor.model_ = stored.model
-        predictor.lead_samples_ = int(content["lead_samples"])
-        predictor.lead_time_s_ = float(content["lead_time_s"])
-        predictor.fit_percent_ = dict(content.get("fit_percent_training", {}))
-        predictor.order_ = stored.model.n_states
-        predictor._prepare()
-        return predictor
+        """Read a predictor written by :meth:`save` (also the older ``fusevib.predictor/1``).
+
+        Parameters
+        ----------
+        path : path-like
+            The file to read.
+
+        Returns
+        -------
+        FuselagePredictor
+        """
+        from fusevib.prediction.predictor_file import load_predictor
+
+        return load_predictor(path)
+
+
+def _common_dt(u: Records, y: Records, dt: float | None) -> float:
+    """The one sample time of every record (``dt``, or the records' own)."""
+    if u.dt is not None and y.dt is not None:
+        check_sample_time(y.dt, u.dt, "fuselage")
+    found = u.dt if u.dt is not None else y.dt
+    if found is None:
+        if dt is None:
+            raise ValidationError(
+                "dt: expected the sample time (s) for plain-array records; or pass TimeSignals"
+            )
+        return check_sample_time(dt, dt, "dt")
+    return found
+
+
+def _output_labels(
+    y: Records, output_names: Sequence[str], output_units: Sequence[str]
+) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Output names and units: given, from the records, or the fuselage DOFs for six outputs."""
+    names = tuple(output_names) or y.names
+    units = tuple(output_units) or y.units
+    n_out = y.values[0].shape[1]
+    if not names and n_out == len(FUSELAGE_DOFS):
+        names = FUSELAGE_DOFS
+    if not units and names == FUSELAGE_DOFS:
+        units = FUSELAGE_UNITS
+    return names, units

@@ -24,41 +24,44 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from fusevib.analysis.aircraft_response import AircraftLoadCase, case_forces, load_nodes
-from fusevib.analysis.modal import modal_analysis
-from fusevib.analysis.modal_reduction import modal_state_space
-from fusevib.analysis.transient import Hold, discretize
 from fusevib.core.signals import TimeSignals
-from fusevib.identification.estimator import OrderCriterion
+from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
 from fusevib.identification.metrics import fit_percent
-from fusevib.identification.simulation import simulate_model
 from fusevib.identification.subspace import StabilityWarning
 from fusevib.io.tables import write_columns_csv
-from fusevib.loads.aero import Strips, spanwise_vertical_gust, strip_lift, strips_at_nodes
+from fusevib.loads.disturbance import Turbulence
 from fusevib.loads.gusts import one_minus_cosine_gust
-from fusevib.loads.turbulence import Severity, generate, low_altitude_field
+from fusevib.loads.turbulence import Severity
 from fusevib.prediction import FuselagePredictor
 from fusevib.report import plots
 from fusevib.report.chapter5_static import run_static_cases
 from fusevib.report.chapter_result import ChapterResult
+from fusevib.scenario import Flight, FlightRecord
 from fusevib.sensing.electronics import MeasurementChain
-from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, reconstruct
 from fusevib.structure.aircraft import default_aircraft
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, vertical_force_loads
-from fusevib.structure.fe.wing_fields import WingSide
 
 AIRSPEED_M_S, ALTITUDE_M, DT_S = 25.0, 100.0, 0.005
-TAU_S = 10.0
-WING_SKIN_M = 20.6961e-3
+#: The charge amplifier's high-pass time constant (s) and the sensor noise (dB below the
+#: voltages' standard deviation).
+TAU_S, NOISE_SNR_DB = 10.0, 40.0
+#: The fuselage DOFs vertical gusts move on the mirror-symmetric aircraft, and the others.
 EXCITED = ("z", "rx", "ry")
 NOT_EXCITED = ("x", "y", "rz")
-SHORT = {"F.ux": "x", "F.uy": "y", "F.uz": "z", "F.rx": "rx", "F.ry": "ry", "F.rz": "rz"}
+#: A DOF whose RMS over a record is below this (m or rad) did not move; no fit is claimed.
+MOVED_RMS = 1e-9
+
+
+def _chain(tau_s: float) -> MeasurementChain:
+    """The measurement chain: high-pass of time constant ``tau_s``, noise 40 dB down."""
+    return MeasurementChain(time_constant_s=tau_s, snr_db=NOISE_SNR_DB)
 
 
 def run_chapter5(
@@ -68,93 +71,37 @@ def run_chapter5(
     progress("chapter 5: 60-patch predictor under turbulence and gusts")
     result = ChapterResult(metrics={}, comparison=[])
     static = run_static_cases(figures_dir, result)
-    config = default_aircraft()
-    aircraft = build_aircraft(config)
-    model = aircraft.structural
-    n = config.wing.n_elements
-    half = 0.5 * config.fuselage.width
-    stations = aircraft.wing_stations_m
-    offset = 0.25 * config.wing.chord
-    loads, _ = vertical_force_loads(aircraft, range(1, n + 1), offset)
-    outboard = half + stations[1:]
-    y_nodes = np.concatenate([outboard, -outboard])  # right wing nodes, then left
-    layout = PatchLayout.uniform(0.0, config.wing.semi_span, n, h_b=WING_SKIN_M)
-    # Outputs: the fuselage's six DOF, then the 60 open-circuit patch voltages (right wing,
-    # then left), read from the FE slopes as extra outputs of the modal model.
-    sensors = np.vstack(
-        [wing_patch_voltages(aircraft, side, layout) for side in (WingSide.RIGHT, WingSide.LEFT)]
+    # The FE aircraft on its elastic supports, 30 patches per wing (one per element), the
+    # patch voltages read from the FE slopes as extra outputs of its 40-mode modal model.
+    flight = Flight(
+        default_aircraft(), chain=_chain(TAU_S), airspeed_m_s=AIRSPEED_M_S, altitude_m=ALTITUDE_M
     )
-    modes = modal_analysis(model, n_modes=40)
-    system = modal_state_space(
-        model,
-        modes,
-        [],
-        list(FUSELAGE_DOFS),
-        damping_terms=config.modal_damping(modes.natural_frequencies_rad_s),
-        load_vectors=loads,
-        output_vectors=sensors,
-        output_names=[f"V_{side}{k}" for side in "RL" for k in range(1, n + 1)],
-        output_units=["V"] * (2 * n),
-    )
-    discrete = discretize(system, DT_S, Hold.ZOH)
-    widths = strips_at_nodes(half + stations[1:], config.wing.chord).widths_m
-    strips = Strips(y_nodes, np.full(2 * n, config.wing.chord), np.concatenate([widths, widths]))
-    span = 2.0 * (half + config.wing.semi_span)
-
-    def fly(
-        gust: TimeSignals | np.ndarray, seed: int, name: str = ""
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Sensor voltages (V, 60) and fuselage motion (6) for a gust field or nodal forces (N)."""
-        if isinstance(gust, TimeSignals):
-            lift = strip_lift(
-                spanwise_vertical_gust(gust, y_nodes), strips, airspeed_m_s=AIRSPEED_M_S
-            )
-        else:
-            lift = gust
-        y, _ = simulate_model(discrete, lift)
-        fuselage, voltages = y[:, :6], y[:, 6:]
-        if name:
-            raw[name] = (voltages, seed)
-        return measure(voltages, seed, TAU_S), fuselage
-
-    raw: dict[str, tuple[np.ndarray, int]] = {}  # open-circuit voltages and noise seed, by record
-
-    def measure(voltages: np.ndarray, seed: int, tau: float) -> np.ndarray:
-        """The measurement chain: high-pass of time constant tau, noise 40 dB down."""
-        chain = MeasurementChain(
-            time_constant_s=tau, noise_rms_v=0.01 * float(voltages.std()), seed=seed
-        )
-        return chain.apply(voltages, DT_S)
-
+    n = flight.aircraft.wing.n_elements
+    layout = flight.patches
     duration = 150.0 if quick else 300.0
-    records: dict[str, tuple[str, np.ndarray, np.ndarray]] = {}
-    for name, kind, severity, seed in (
-        ("training: moderate turbulence", "turbulence", Severity.MODERATE, 1),
-        ("light turbulence", "turbulence", Severity.LIGHT, 2),
-        ("moderate turbulence", "turbulence", Severity.MODERATE, 3),
+    records: dict[str, tuple[str, FlightRecord]] = {}
+    for name, severity, seed in (
+        ("training: moderate turbulence", Severity.MODERATE, 1),
+        ("light turbulence", Severity.LIGHT, 2),
+        ("moderate turbulence", Severity.MODERATE, 3),
     ):
-        field = low_altitude_field(ALTITUDE_M, AIRSPEED_M_S, severity, wingspan_m=span)
-        records[name] = (
-            kind,
-            *fly(generate(field, duration_s=duration, dt=DT_S, seed=seed), seed + 100, name),
+        record = flight.fly(
+            Turbulence(severity), duration_s=duration, dt=DT_S, seed=seed, noise_seed=seed + 100
         )
+        records[name] = ("turbulence", record)
     gust = one_minus_cosine_gust(20.0, AIRSPEED_M_S, duration_s=20.0, dt=DT_S, start_s=2.0)
-    gust_field = TimeSignals(
-        gust.time, np.column_stack([gust.values[:, 0], np.zeros(gust.n_samples)]), ("w", "p")
-    )
-    records["1-cos gust, H = 20 m (CS 25.341)"] = ("gust", *fly(gust_field, 7))
+    records["1-cos gust, H = 20 m (CS 25.341)"] = ("gust", flight.fly(gust, noise_seed=7))
     # The thesis's Ch. 3 forces at five nodes per wing: a step (-10 N / -20 N) and a 10 Hz sine.
     t_forces = np.arange(0.0, 10.0, DT_S)
-    points = [k - 1 for k in load_nodes(aircraft)]
-    columns = points + [n + k for k in points]  # the ten load points among the 2 n nodes
-    step_forces = np.zeros((t_forces.size, 2 * n))
-    step_forces[:, columns] = case_forces(AircraftLoadCase.STEP, t_forces)
-    sine_forces = np.zeros((t_forces.size, 2 * n))
-    sine_forces[:, columns] = case_forces(AircraftLoadCase.SINE, t_forces)
-    records["step -10 N / -20 N (thesis Ch. 3)"] = ("step", *fly(step_forces, 8))
-    records["sine 10 N, 10 Hz (thesis Ch. 3)"] = ("sine", *fly(sine_forces, 9))
-    _, train_v, train_f = records["training: moderate turbulence"]
-    index = [FUSELAGE_DOFS.index(d) for d in ("F.uz", "F.rx", "F.ry")]
+    points = load_nodes(flight.model)
+    point_names = [f"F_{side}{k}" for side in "RL" for k in points]
+    for name, kind, case, seed in (
+        ("step -10 N / -20 N (thesis Ch. 3)", "step", AircraftLoadCase.STEP, 8),
+        ("sine 10 N, 10 Hz (thesis Ch. 3)", "sine", AircraftLoadCase.SINE, 9),
+    ):
+        forces = TimeSignals(t_forces, case_forces(case, t_forces), tuple(point_names))
+        records[name] = (kind, flight.fly(forces, noise_seed=seed))
+    train = records["training: moderate turbulence"][1]
     max_order = 12 if quick else 24  # vertical gusts excite five modes below 25 Hz (10 states)
 
     def rebuilt(voltages: np.ndarray) -> np.ndarray:
@@ -173,26 +120,38 @@ def run_chapter5(
         outputs: np.ndarray | list[np.ndarray] | None = None,
         criterion: OrderCriterion = OrderCriterion.VALIDATION,
     ) -> FuselagePredictor:
-        with warnings.catch_warnings():  # candidates of the automatic order may reflect a pole
-            warnings.simplefilter("ignore", StabilityWarning)
-            return FuselagePredictor(
-                max_order=max_order, order_criterion=criterion, lead_samples=lead
-            ).fit(
+        estimator = SubspaceID(
+            max_order=max_order, order_criterion=criterion, feedthrough=True, noise_model=False
+        )
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("ignore", StabilityWarning)  # candidates may reflect a pole
+            warnings.simplefilter("always", OrderLimitWarning)  # recorded: the order's cap
+            predictor = FuselagePredictor(estimator=estimator, lead_samples=lead).fit(
                 inputs,
-                train_f[:, index] if outputs is None else outputs,
+                train.fuselage.select(EXCITED).values if outputs is None else outputs,
                 dt=DT_S,
                 output_names=list(EXCITED),
                 output_units=["m", "rad", "rad"],
             )
+        for warning in caught:
+            if not issubclass(warning.category, OrderLimitWarning):
+                warnings.warn_explicit(
+                    warning.message, warning.category, warning.filename, warning.lineno
+                )
+        capped[id(predictor)] = any(issubclass(w.category, OrderLimitWarning) for w in caught)
+        return predictor
 
+    capped: dict[int, bool] = {}  # did the automatic order reach max_order, by predictor
+    train_v = train.sensors.values
     predictor = fit_variant(train_v)
     from_deflections = fit_variant(rebuilt(train_v))
     comparison: list[dict[str, Any]] = []
-    for name, (kind, voltages, fuselage) in records.items():
+    for name, (kind, record) in records.items():
         if kind not in ("turbulence", "gust") or name.startswith("training"):
             continue
-        truth = fuselage[:, index]
-        moved = np.sqrt(np.mean(truth**2, axis=0)) > 1e-9
+        truth = record.fuselage.select(EXCITED).values
+        voltages = record.sensors.values
+        moved = np.sqrt(np.mean(truth**2, axis=0)) > MOVED_RMS
         row: dict[str, Any] = {"case": name}
         for label, chosen, inputs in (
             ("voltages", predictor, voltages),
@@ -207,28 +166,25 @@ def run_chapter5(
             }
         comparison.append(row)
     lead_cost: list[dict[str, Any]] = []
-    _, check_v, check_f = records["moderate turbulence"]
+    check = records["moderate turbulence"][1]
     for lead in (0, 4) if quick else (0, 2, 4, 10):  # 0, 10, 20 and 50 ms at 200 Hz
         chosen = predictor if lead == 0 else fit_variant(train_v, lead)
         lead_cost.append(
             {
                 "lead_s": lead * DT_S,
                 "order": chosen.order_,
-                "fit_percent": chosen.score(check_v, check_f[:, index]),
+                "fit_percent": chosen.score(check.sensors, check.fuselage),
+                "order_at_max_order": capped[id(chosen)],
             }
         )
-    variants = (
-        {}
-        if quick
-        else _variants(records, raw, measure, fit_variant, fly, index, columns, t_forces.size, n)
-    )
+    variants = {} if quick else _variants(flight, records, fit_variant, point_names, t_forces.size)
     validation: list[dict[str, Any]] = []
-    for name, (kind, voltages, fuselage) in records.items():
+    for name, (kind, record) in records.items():
         if name.startswith("training"):
             continue
-        truth = fuselage[:, index]
-        predicted = predictor.predict(voltages)
-        moved = np.sqrt(np.mean(truth**2, axis=0)) > 1e-9
+        truth = record.fuselage.select(EXCITED).values
+        predicted = predictor.predict(record.sensors)
+        moved = np.sqrt(np.mean(truth**2, axis=0)) > MOVED_RMS
         fits = fit_percent(truth[:, moved], predicted[:, moved])
         fit_map: dict[str, float | None] = {dof: None for dof in ("x", "y", "z", "rx", "ry", "rz")}
         for dof, value in zip(
@@ -237,52 +193,16 @@ def run_chapter5(
             fit_map[dof] = float(value)
         validation.append({"case": name, "kind": kind, "fit_percent": fit_map})
         if name == "moderate turbulence":
-            window = slice(0, int(30.0 / DT_S))
-            t = np.arange(truth.shape[0])[window] * DT_S
-            fig = plots.time_comparison(
-                t,
-                [
-                    ("roll rx, FE model (mrad)", truth[window, 1] * 1e3, "-"),
-                    (
-                        "roll rx, predicted from the patches (mrad)",
-                        predicted[window, 1] * 1e3,
-                        "--",
-                    ),
-                    ("heave z, FE model (mm)", truth[window, 0] * 1e3, "-"),
-                    ("heave z, predicted (mm)", predicted[window, 0] * 1e3, "--"),
-                ],
-                title="Moderate turbulence (not fitted on): fuselage predicted from 60 patches",
-                ylabel="mm or mrad",
-            )
-            result.add_figure(
-                figures_dir,
-                "ch5_turbulence.png",
-                "Fuselage roll and heave predicted from the 60 patch voltages "
-                "(high-passed, noisy), against the FE model, in turbulence it was not fitted on.",
-                fig,
-            )
-            write_columns_csv(
-                figures_dir / "ch5_turbulence.csv",
-                [
-                    "time_s",
-                    "z_fe_m",
-                    "z_predicted_m",
-                    "rx_fe_rad",
-                    "rx_predicted_rad",
-                    "ry_fe_rad",
-                    "ry_predicted_rad",
-                ],
-                np.column_stack(
-                    [t] + [c for k in range(3) for c in (truth[window, k], predicted[window, k])]
-                ),
-            )
-    untouched = float(max(np.max(np.abs(f[:, [0, 1, 5]])) for _, _, f in records.values()))
+            _turbulence_figure(result, figures_dir, truth, predicted)
+    untouched = float(
+        max(np.max(np.abs(r.fuselage.select(NOT_EXCITED).values)) for _, r in records.values())
+    )
     result.metrics = {
         "flight": {"airspeed_m_s": AIRSPEED_M_S, "altitude_m": ALTITUDE_M, "dt_s": DT_S},
         "sensors": {
             "patches_per_wing": n,
             "high_pass_time_constant_s": TAU_S,
-            "noise": "40 dB below the voltages",
+            "noise": f"{NOISE_SNR_DB:g} dB below the voltages",
         },
         "predictor": {"order": predictor.order_, "training_fit_percent": predictor.fit_percent_},
         "validation": validation,
@@ -369,6 +289,51 @@ def run_chapter5(
     return result
 
 
+def _turbulence_figure(
+    result: ChapterResult, figures_dir: Path, truth: np.ndarray, predicted: np.ndarray
+) -> None:
+    """Heave and roll predicted against the FE model, first 30 s of moderate turbulence."""
+    window = slice(0, int(30.0 / DT_S))
+    t = np.arange(truth.shape[0])[window] * DT_S
+    fig = plots.time_comparison(
+        t,
+        [
+            ("roll rx, FE model (mrad)", truth[window, 1] * 1e3, "-"),
+            (
+                "roll rx, predicted from the patches (mrad)",
+                predicted[window, 1] * 1e3,
+                "--",
+            ),
+            ("heave z, FE model (mm)", truth[window, 0] * 1e3, "-"),
+            ("heave z, predicted (mm)", predicted[window, 0] * 1e3, "--"),
+        ],
+        title="Moderate turbulence (not fitted on): fuselage predicted from 60 patches",
+        ylabel="mm or mrad",
+    )
+    result.add_figure(
+        figures_dir,
+        "ch5_turbulence.png",
+        "Fuselage roll and heave predicted from the 60 patch voltages "
+        "(high-passed, noisy), against the FE model, in turbulence it was not fitted on.",
+        fig,
+    )
+    write_columns_csv(
+        figures_dir / "ch5_turbulence.csv",
+        [
+            "time_s",
+            "z_fe_m",
+            "z_predicted_m",
+            "rx_fe_rad",
+            "rx_predicted_rad",
+            "ry_fe_rad",
+            "ry_predicted_rad",
+        ],
+        np.column_stack(
+            [t] + [c for k in range(3) for c in (truth[window, k], predicted[window, k])]
+        ),
+    )
+
+
 def _input_note(comparison: list[dict[str, Any]]) -> str:
     """The recommendation on the predictor's inputs, with the numbers behind it."""
     differences = [
@@ -392,22 +357,18 @@ def _fits(
     predictor: FuselagePredictor, voltages: np.ndarray, truth: np.ndarray
 ) -> dict[str, float]:
     """Fit (%) per moved DOF (of z, rx, ry) of a predictor on one record."""
-    moved = np.sqrt(np.mean(truth**2, axis=0)) > 1e-9
+    moved = np.sqrt(np.mean(truth**2, axis=0)) > MOVED_RMS
     values = fit_percent(truth[:, moved], predictor.predict(voltages)[:, moved])
     names = [d for d, m in zip(EXCITED, moved, strict=True) if m]
     return {d: float(v) for d, v in zip(names, values, strict=True)}
 
 
 def _variants(
-    records: dict[str, tuple[str, np.ndarray, np.ndarray]],
-    raw: dict[str, tuple[np.ndarray, int]],
-    measure: Callable[[np.ndarray, int, float], np.ndarray],
+    flight: Flight,
+    records: dict[str, tuple[str, FlightRecord]],
     fit_variant: Callable[..., FuselagePredictor],
-    fly: Callable[..., tuple[np.ndarray, np.ndarray]],
-    index: list[int],
-    columns: list[int],
+    point_names: list[str],
     n_samples: int,
-    n: int,
 ) -> dict[str, Any]:
     """Three alternatives to the chosen design, each fitted and validated (full run only).
 
@@ -416,36 +377,43 @@ def _variants(
       predictor sees point loads), validated on every record;
     - a faster high-pass (tau = 2 s) in the measurement chain.
     """
-    _, train_v, train_f = records["training: moderate turbulence"]
-    _, check_v, check_f = records["moderate turbulence"]
+    train = records["training: moderate turbulence"][1]
+    check = records["moderate turbulence"][1]
+    train_v, train_f = train.sensors.values, train.fuselage.select(EXCITED).values
+    check_v, check_f = check.sensors.values, check.fuselage.select(EXCITED).values
     out: dict[str, Any] = {}
     by_sv = fit_variant(train_v, criterion=OrderCriterion.SINGULAR_VALUES)
     out["singular_value_order"] = {
         "order": by_sv.order_,
-        "moderate_turbulence_fit_percent": _fits(by_sv, check_v, check_f[:, index]),
+        "moderate_turbulence_fit_percent": _fits(by_sv, check_v, check_f),
     }
     rng = np.random.default_rng(11)
-    forces = np.zeros((4 * n_samples, 2 * n))
-    forces[:, columns] = 5.0 * rng.standard_normal((4 * n_samples, len(columns)))
-    point_v, point_f = fly(forces, 12)
-    mixed = fit_variant([train_v, point_v], outputs=[train_f[:, index], point_f[:, index]])
+    forces = TimeSignals(
+        DT_S * np.arange(4 * n_samples, dtype=float),
+        5.0 * rng.standard_normal((4 * n_samples, len(point_names))),
+        tuple(point_names),
+    )
+    points = flight.fly(forces, noise_seed=12)
+    point_v, point_f = points.sensors.values, points.fuselage.select(EXCITED).values
+    mixed = fit_variant([train_v, point_v], outputs=[train_f, point_f])
     out["trained_with_point_forces"] = {
         "order": mixed.order_,
         "fit_percent": {
-            name: _fits(mixed, voltages, fuselage[:, index])
-            for name, (_, voltages, fuselage) in records.items()
+            name: _fits(mixed, record.sensors.values, record.fuselage.select(EXCITED).values)
+            for name, (_, record) in records.items()
             if not name.startswith("training")
         },
     }
     slow = 2.0
-    train_raw, train_seed = raw["training: moderate turbulence"]
-    check_raw, check_seed = raw["moderate turbulence"]
-    fast = fit_variant(measure(train_raw, train_seed, slow))
+    noise_seeds = (int(train.attributes["noise_seed"]), int(check.attributes["noise_seed"]))
+    fast_train, fast_check = (
+        replace(_chain(slow), seed=seed).apply(record.open_circuit.values, DT_S)
+        for record, seed in zip((train, check), noise_seeds, strict=True)
+    )
+    fast = fit_variant(fast_train)
     out["high_pass_tau_2_s"] = {
         "order": fast.order_,
-        "moderate_turbulence_fit_percent": _fits(
-            fast, measure(check_raw, check_seed, slow), check_f[:, index]
-        ),
+        "moderate_turbulence_fit_percent": _fits(fast, fast_check, check_f),
     }
     return out
 

@@ -7,7 +7,8 @@ PVDF cannot hold a static strain. With the patch voltage held between samples, t
 output is exact: ``y[k] = a y[k-1] + (u[k] - u[k-1])`` with ``a = exp(-dt / tau)`` (a step
 ``du`` passes, then decays as ``exp(-t / tau)``), starting from rest.
 
-Then: ``sensitivity`` (V/V), additive white noise (seeded), saturation at ``+-full_scale``,
+Then: ``sensitivity`` (V/V), additive white noise (seeded; an RMS in volts, or a
+signal-to-noise ratio in dB against the incoming voltages), saturation at ``+-full_scale``,
 and quantisation to ``2 full_scale / 2^bits`` steps.
 """
 
@@ -36,6 +37,10 @@ class MeasurementChain:
         Gain (V/V).
     noise_rms_v : float
         White-noise RMS added after the gain (V).
+    snr_db : float or None
+        Instead of ``noise_rms_v``: the noise RMS is this many dB below the standard
+        deviation of the incoming open-circuit voltages (all patches and samples together),
+        ``noise_rms = 10^(-snr_db / 20) std(voltages)``; 40 dB is 1 %.
     full_scale_v : float or None
         ADC input range ``+-full_scale`` (V); ``None``: no saturation.
     bits : int or None
@@ -47,6 +52,7 @@ class MeasurementChain:
     time_constant_s: float | None = None
     sensitivity: float = 1.0
     noise_rms_v: float = 0.0
+    snr_db: float | None = None
     full_scale_v: float | None = None
     bits: int | None = None
     seed: int = 0
@@ -78,9 +84,18 @@ class MeasurementChain:
             raise ValidationError(
                 f"noise_rms_v: expected a non-negative value, got {self.noise_rms_v}"
             )
-        if self.noise_rms_v > 0.0:
+        noise_rms = self.noise_rms_v
+        if self.snr_db is not None:
+            snr = as_scalar(self.snr_db, "snr_db", unit="dB")
+            if noise_rms > 0.0:
+                raise ValidationError(
+                    f"snr_db: give the noise as snr_db or as noise_rms_v, not both "
+                    f"(got {snr} dB and {noise_rms} V)"
+                )
+            noise_rms = 10.0 ** (-snr / 20.0) * float(np.asarray(voltages, dtype=float).std())
+        if noise_rms > 0.0:
             rng = np.random.default_rng(self.seed)
-            y = y + self.noise_rms_v * rng.standard_normal(y.shape)
+            y = y + noise_rms * rng.standard_normal(y.shape)
         if self.full_scale_v is not None:
             full = as_scalar(self.full_scale_v, "full_scale_v", positive=True, unit="V")
             y = np.clip(y, -full, full)

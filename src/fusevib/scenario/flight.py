@@ -1,0 +1,413 @@
+"""``Flight``: the scenario where the aircraft, its loads, its sensors and the simulation meet.
+
+An aircraft (:class:`~fusevib.structure.aircraft.AircraftConfig`) flies at ``airspeed_m_s`` and
+``altitude_m`` with PVDF patches on both wings (one :class:`~fusevib.sensing.piezo.PatchLayout`,
+mirrored) read through a :class:`~fusevib.sensing.electronics.MeasurementChain`.
+:meth:`Flight.fly` takes a disturbance and returns a :class:`~fusevib.scenario.record.FlightRecord`
+of the recorded sensors, the fuselage's motion, the loads and the disturbance:
+
+1. the gust velocity at each wing node, ``w + p y`` (the spanwise field of the rotational gust,
+   :func:`fusevib.loads.aero.spanwise_vertical_gust`), becomes nodal lift by quasi-steady
+   strip theory (:func:`fusevib.loads.aero.strip_lift`), applied a quarter chord ahead of the
+   elastic axis with the moment of that offset; or nodal forces are given directly;
+2. the FE aircraft's modal model (lowest ``n_modes`` modes, the aircraft's damping), exactly
+   discretised with the loads held over each sample, gives the fuselage's six DOFs and the
+   patches' open-circuit voltages (read from the FE slopes,
+   :func:`fusevib.sensing.piezo.wing_patch_voltages`);
+3. the measurement chain (high-pass, gain, noise, ADC) gives the recorded voltages.
+
+The aircraft is held on its supports (the thesis's springs): this is a flight's loads on a
+restrained aircraft, not free-flight dynamics; a fixed fuselage, which cannot move, is refused.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import numpy as np
+
+from fusevib.analysis.modal import modal_analysis
+from fusevib.analysis.modal_reduction import modal_state_space
+from fusevib.analysis.transient import Hold, discretize, simulate
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_FE_LABELS, FUSELAGE_UNITS
+from fusevib.core.signals import TimeSignals
+from fusevib.core.statespace import StateSpaceModel
+from fusevib.core.validation import as_scalar
+from fusevib.loads.aero import (
+    SEA_LEVEL_DENSITY,
+    Strips,
+    spanwise_vertical_gust,
+    strip_lift,
+    strips_at_nodes,
+)
+from fusevib.loads.disturbance import DiscreteGust, Turbulence
+from fusevib.scenario.record import FlightRecord
+from fusevib.sensing.electronics import MeasurementChain
+from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
+from fusevib.structure.aircraft import AircraftConfig, SupportKind
+from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft, vertical_force_loads
+from fusevib.structure.fe.wing_fields import WingSide
+
+#: The chain of the thesis's Chapter 5 set-up: a charge amplifier's high-pass of 10 s and
+#: white noise 40 dB below the voltages.
+DEFAULT_CHAIN = MeasurementChain(time_constant_s=10.0, snr_db=40.0)
+#: Word mixed into a flight's seed to derive its sensor-noise seed (an independent stream).
+NOISE_STREAM = 0x5E5
+#: Largest number of samples one flight simulates (the sample-count check before allocation).
+MAX_SAMPLES = 20_000_000
+
+Disturbance = Turbulence | DiscreteGust | TimeSignals
+
+
+def _noise_seed(seed: int) -> int:
+    """A sensor-noise seed independent of the disturbance's ``seed``."""
+    return int(np.random.SeedSequence([seed, NOISE_STREAM]).generate_state(1)[0] >> 1)  # 31 bits
+
+
+@dataclass(frozen=True, eq=False)
+class _Plant:
+    """The aircraft's FE model and its continuous loads -> (fuselage, voltages) system."""
+
+    model: AircraftModel
+    system: StateSpaceModel
+    strips: Strips
+    span_positions_m: np.ndarray
+    load_names: tuple[str, ...]
+    wingspan_m: float
+
+
+@dataclass(frozen=True, eq=False)
+class Flight:
+    """An aircraft in flight with patches on its wings: ``fly`` it through a disturbance.
+
+    Parameters
+    ----------
+    aircraft : AircraftConfig
+        The aircraft (:func:`fusevib.default_aircraft`, :func:`fusevib.read_aircraft`).
+    layout : PatchLayout, optional
+        The patches on one wing, along its span from the root (m); the other wing carries
+        their mirror image. Default: one patch per wing element, tiling the span, on the wing's
+        solid section thickness.
+    chain : MeasurementChain, default :data:`DEFAULT_CHAIN`
+        The electronics after each patch. Its ``seed`` is replaced by each flight's noise seed.
+    airspeed_m_s : float, default 25
+        True airspeed (m/s).
+    altitude_m : float, default 100
+        Height above ground (m): the turbulence's scale lengths and a gust's design amplitude.
+    n_modes : int, default 40
+        Modes of the FE model kept in the modal model.
+    air_density_kg_m3 : float, default 1.225
+        Air density of the strip lift (the thesis's sea-level value).
+    lift_curve_slope_per_rad : float, default 2 pi
+        Strip lift-curve slope (1/rad).
+
+    Examples
+    --------
+    >>> flight = Flight(default_aircraft(), airspeed_m_s=25.0)          # doctest: +SKIP
+    >>> record = flight.fly(Turbulence(), duration_s=60.0, dt=0.005, seed=1)  # doctest: +SKIP
+    """
+
+    aircraft: AircraftConfig
+    layout: PatchLayout | None = None
+    chain: MeasurementChain = field(default_factory=lambda: DEFAULT_CHAIN)
+    airspeed_m_s: float = 25.0
+    altitude_m: float = 100.0
+    n_modes: int = 40
+    air_density_kg_m3: float = SEA_LEVEL_DENSITY
+    lift_curve_slope_per_rad: float = 2.0 * math.pi
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.aircraft, AircraftConfig):
+            raise ValidationError(
+                f"aircraft: expected an AircraftConfig (fusevib.default_aircraft() or "
+                f"fusevib.read_aircraft(path)), got {type(self.aircraft).__name__}"
+            )
+        if self.aircraft.supports.kind is SupportKind.FIXED:
+            raise ValidationError(
+                "aircraft: its supports are 'fixed', so the fuselage cannot move; fly it on "
+                "'elastic' or 'free' supports"
+            )
+        as_scalar(self.airspeed_m_s, "airspeed_m_s", positive=True, unit="m/s")
+        as_scalar(self.altitude_m, "altitude_m", nonnegative=True, unit="m")
+        as_scalar(self.air_density_kg_m3, "air_density_kg_m3", positive=True, unit="kg/m^3")
+        as_scalar(self.lift_curve_slope_per_rad, "lift_curve_slope_per_rad", positive=True)
+        if isinstance(self.n_modes, bool) or not isinstance(self.n_modes, int) or self.n_modes < 1:
+            raise ValidationError(f"n_modes: expected a positive integer, got {self.n_modes!r}")
+        if not isinstance(self.chain, MeasurementChain):
+            raise ValidationError(
+                f"chain: expected a MeasurementChain, got {type(self.chain).__name__}"
+            )
+
+    # ------------------------------------------------------------ the plant
+    @cached_property
+    def patches(self) -> PatchLayout:
+        """The patches on one wing (the given layout or the default one)."""
+        if self.layout is not None:
+            return self.layout
+        wing = self.aircraft.wing
+        if wing.solid is None:
+            raise ValidationError(
+                "layout: the aircraft's wing has explicit section properties and no thickness "
+                "for the patches' lever arm; give a PatchLayout (h_b = the substrate thickness)"
+            )
+        return PatchLayout.uniform(0.0, wing.semi_span, wing.n_elements, h_b=wing.solid.thickness)
+
+    @cached_property
+    def _plant(self) -> _Plant:
+        config = self.aircraft
+        model = build_aircraft(config)
+        n = config.wing.n_elements
+        half = 0.5 * config.fuselage.width
+        offset = 0.25 * config.wing.chord
+        loads, load_names = vertical_force_loads(model, range(1, n + 1), offset)
+        outboard = half + model.wing_stations_m[1:]
+        layout = self.patches
+        voltages = np.vstack([wing_patch_voltages(model, side, layout) for side in WingSide])
+        if not 1 <= self.n_modes < model.structural.n_dof:
+            raise ValidationError(
+                f"n_modes: expected 1 to {model.structural.n_dof - 1}, got {self.n_modes}"
+            )
+        modes = modal_analysis(model.structural, n_modes=self.n_modes)
+        system = modal_state_space(
+            model.structural,
+            modes,
+            [],
+            list(FUSELAGE_FE_LABELS),
+            damping_terms=config.modal_damping(modes.natural_frequencies_rad_s),
+            load_vectors=loads,
+            input_names=load_names,
+            output_vectors=voltages,
+            output_names=self.sensor_names,
+            output_units=["V"] * len(self.sensor_names),
+        )
+        widths = strips_at_nodes(outboard, config.wing.chord).widths_m
+        strips = Strips(
+            np.concatenate([outboard, -outboard]),
+            np.full(2 * n, config.wing.chord),
+            np.concatenate([widths, widths]),
+        )
+        return _Plant(
+            model=model,
+            system=system,
+            strips=strips,
+            span_positions_m=strips.span_positions_m,
+            load_names=tuple(load_names),
+            wingspan_m=2.0 * (half + config.wing.semi_span),
+        )
+
+    @property
+    def model(self) -> AircraftModel:
+        """The assembled FE aircraft."""
+        return self._plant.model
+
+    @property
+    def system(self) -> StateSpaceModel:
+        """Continuous modal model: nodal lift ``F_R<k>``, ``F_L<k>`` (N) in; the fuselage's
+        ``F.ux .. F.rz`` (m, rad), then the open-circuit voltages ``V_R<i>``, ``V_L<i>`` (V) out."""
+        return self._plant.system
+
+    @cached_property
+    def sensor_names(self) -> tuple[str, ...]:
+        """``V_R1 .. V_R<n>`` (right wing, root to tip), then ``V_L1 .. V_L<n>``."""
+        count = self.patches.n_patches
+        return tuple(f"V_{side}{k}" for side in "RL" for k in range(1, count + 1))
+
+    @property
+    def wingspan_m(self) -> float:
+        """Tip-to-tip span (m): the fuselage width and both wings."""
+        return self._plant.wingspan_m
+
+    @cached_property
+    def _discrete(self) -> dict[float, StateSpaceModel]:
+        return {}
+
+    def discrete_system(self, dt: float) -> StateSpaceModel:
+        """:attr:`system` discretised exactly for loads held over each sample of ``dt`` s."""
+        step = as_scalar(dt, "dt", positive=True, unit="s")
+        if step not in self._discrete:
+            self._discrete[step] = discretize(self.system, step, Hold.ZOH)
+        return self._discrete[step]
+
+    # ------------------------------------------------------------ flying
+    def loads(
+        self,
+        disturbance: Disturbance,
+        *,
+        duration_s: float | None = None,
+        dt: float | None = None,
+        seed: int = 0,
+    ) -> tuple[TimeSignals, TimeSignals | None]:
+        """Nodal lift (N) for a disturbance, and the gust velocities it came from.
+
+        Parameters
+        ----------
+        disturbance : Turbulence, DiscreteGust or TimeSignals
+            See :meth:`fly`.
+        duration_s, dt : float, optional
+            Record length and sample time (s), for a :class:`Turbulence` or :class:`DiscreteGust`.
+        seed : int, default 0
+            Seed of the turbulence.
+
+        Returns
+        -------
+        loads : TimeSignals
+            ``F_R<k>``, ``F_L<k>`` (N, positive up) at every wing node.
+        gust : TimeSignals or None
+            The gust velocities at the reference point; None for given forces.
+        """
+        plant = self._plant
+        if isinstance(disturbance, Turbulence | DiscreteGust):
+            if duration_s is None or dt is None:
+                raise ValidationError(
+                    f"duration_s, dt: expected both (s) to fly through a "
+                    f"{type(disturbance).__name__}, got {duration_s!r} and {dt!r}"
+                )
+            _check_samples(duration_s, dt)
+            if isinstance(disturbance, Turbulence):
+                gust = disturbance.sample(
+                    altitude_m=self.altitude_m,
+                    airspeed_m_s=self.airspeed_m_s,
+                    wingspan_m=self.wingspan_m,
+                    duration_s=duration_s,
+                    dt=dt,
+                    seed=seed,
+                )
+            else:
+                gust = disturbance.sample(
+                    altitude_m=self.altitude_m,
+                    airspeed_m_s=self.airspeed_m_s,
+                    duration_s=duration_s,
+                    dt=dt,
+                )
+        elif isinstance(disturbance, TimeSignals):
+            if duration_s is not None or (dt is not None and not math.isclose(dt, disturbance.dt)):
+                raise ValidationError(
+                    "duration_s, dt: a TimeSignals disturbance brings its own time; leave them out"
+                )
+            if "w" not in disturbance.names:
+                return _forces(disturbance, plant.load_names), None
+            gust = disturbance
+            if "p" not in gust.names:
+                gust = TimeSignals(
+                    gust.time,
+                    np.column_stack([gust.channel("w"), np.zeros(gust.n_samples)]),
+                    ("w", "p"),
+                    ("m/s", "rad/s"),
+                )
+        else:
+            raise ValidationError(
+                "disturbance: expected a Turbulence, a DiscreteGust or TimeSignals (gust w[, p] "
+                f"or nodal forces F_R<k>, F_L<k>), got {type(disturbance).__name__}"
+            )
+        lift = strip_lift(
+            spanwise_vertical_gust(gust, plant.span_positions_m),
+            plant.strips,
+            airspeed_m_s=self.airspeed_m_s,
+            air_density=self.air_density_kg_m3,
+            lift_curve_slope=self.lift_curve_slope_per_rad,
+        )
+        return TimeSignals(gust.time, lift, plant.load_names, ("N",) * lift.shape[1]), gust
+
+    def fly(
+        self,
+        disturbance: Disturbance,
+        *,
+        duration_s: float | None = None,
+        dt: float | None = None,
+        seed: int = 0,
+        noise_seed: int | None = None,
+    ) -> FlightRecord:
+        """Fly through ``disturbance``, from rest: sensors, fuselage, loads and gust.
+
+        Parameters
+        ----------
+        disturbance : Turbulence, DiscreteGust or TimeSignals
+            Turbulence or a 1 - cos gust at this flight's condition; or uniformly sampled
+            TimeSignals of the gust at the reference point (``w`` in m/s, positive down, and
+            optionally the roll gradient ``p`` in rad/s), or of nodal forces (N, positive up,
+            any of ``F_R<k>``, ``F_L<k>``, k = 1 .. n_elements; the others are zero).
+        duration_s, dt : float, optional
+            Record length and sample time (s); needed for Turbulence and DiscreteGust, left
+            out for TimeSignals, which bring their own.
+        seed : int, default 0
+            Seed of the turbulence.
+        noise_seed : int, optional
+            Seed of the sensor noise; by default one derived from ``seed`` (an independent
+            stream).
+
+        Returns
+        -------
+        FlightRecord
+        """
+        loads, gust = self.loads(disturbance, duration_s=duration_s, dt=dt, seed=seed)
+        step = loads.dt
+        outputs = simulate(self.discrete_system(step), loads).outputs
+        n_fuselage = len(FUSELAGE_DOFS)
+        voltages = outputs.values[:, n_fuselage:]
+        chain = replace(self.chain, seed=_noise_seed(seed) if noise_seed is None else noise_seed)
+        recorded = chain.apply(voltages, step)
+        time = loads.time
+        volts = ("V",) * len(self.sensor_names)
+        return FlightRecord(
+            sensors=TimeSignals(time, recorded, self.sensor_names, volts),
+            fuselage=TimeSignals(
+                time, outputs.values[:, :n_fuselage], FUSELAGE_DOFS, FUSELAGE_UNITS
+            ),
+            loads=loads,
+            open_circuit=TimeSignals(
+                time, voltages, tuple(f"Voc_{name[2:]}" for name in self.sensor_names), volts
+            ),
+            disturbance=gust,
+            attributes={
+                "airspeed_m_s": float(self.airspeed_m_s),
+                "altitude_m": float(self.altitude_m),
+                "seed": int(seed),
+                "noise_seed": int(chain.seed),
+                "n_modes": int(self.n_modes),
+                "disturbance": _describe(disturbance),
+            },
+        )
+
+
+def _check_samples(duration_s: float, dt: float) -> None:
+    """Refuse a record too long to simulate before anything is allocated."""
+    T = as_scalar(duration_s, "duration_s", positive=True, unit="s")
+    step = as_scalar(dt, "dt", positive=True, unit="s")
+    n_samples = math.floor(T / step + 1e-9) + 1
+    if n_samples > MAX_SAMPLES:
+        raise ValidationError(
+            f"dt: {n_samples} samples ({T} s every {step} s) is more than {MAX_SAMPLES}; "
+            "choose a larger dt or a shorter duration"
+        )
+
+
+def _forces(signals: TimeSignals, load_names: tuple[str, ...]) -> TimeSignals:
+    """Given nodal forces spread into every node's column (zero where not given)."""
+    unknown = [name for name in signals.names if name not in load_names]
+    if unknown:
+        raise ValidationError(
+            f"disturbance: unknown channel {unknown[0]!r}; expected the gust 'w' (and 'p') or "
+            f"nodal forces {load_names[0]} .. {load_names[-1]}"
+        )
+    forces = np.zeros((signals.n_samples, len(load_names)))
+    forces[:, [load_names.index(name) for name in signals.names]] = signals.values
+    _ = signals.dt  # the forces must be uniformly sampled
+    return TimeSignals(signals.time, forces, load_names, ("N",) * len(load_names))
+
+
+def _describe(disturbance: Disturbance) -> str:
+    if isinstance(disturbance, Turbulence):
+        return (
+            f"turbulence: {disturbance.model.value}, {disturbance.severity.value}, "
+            f"{disturbance.specification.value}"
+        )
+    if isinstance(disturbance, DiscreteGust):
+        return f"1-cos gust: H = {disturbance.gradient_length_m:g} m"
+    return (
+        "given: "
+        + ", ".join(disturbance.names[:4])
+        + (" ..." if disturbance.n_channels > 4 else "")
+    )

@@ -1,0 +1,190 @@
+"""Flight: the scenario joining the FE aircraft, strip-theory loads, patches and simulation.
+
+Truths: the quasi-steady strip lift of a uniform gust in closed form; the static FE solution
+(``K x = f``, a sparse solve independent of the modal model) that a slowly applied, held gust
+settles to; the aircraft's mirror symmetry; an ideal measurement chain.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from fusevib.analysis.aircraft_response import static_response
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.signals import TimeSignals
+from fusevib.loads.aero import SEA_LEVEL_DENSITY
+from fusevib.loads.disturbance import DiscreteGust, Turbulence
+from fusevib.scenario import Flight, FlightRecord, read_flight
+from fusevib.sensing.electronics import MeasurementChain
+from fusevib.structure.aircraft import SupportKind, default_aircraft
+from fusevib.structure.fe.aircraft_model import vertical_force_loads
+
+DT_S = 0.005
+N_ELEMENTS = 10
+AIRSPEED_M_S = 25.0
+
+
+@pytest.fixture(scope="module")
+def aircraft():
+    config = default_aircraft()
+    return dataclasses.replace(config, wing=dataclasses.replace(config.wing, n_elements=N_ELEMENTS))
+
+
+@pytest.fixture(scope="module")
+def ideal(aircraft) -> Flight:
+    """No high-pass, no noise: the recorded voltages are the open-circuit ones."""
+    return Flight(aircraft, chain=MeasurementChain(), airspeed_m_s=AIRSPEED_M_S, n_modes=30)
+
+
+@pytest.fixture(scope="module")
+def held_gust(ideal: Flight) -> FlightRecord:
+    """A 1 m/s up-gust (w = -1) ramped on over 2 s and held to 40 s: 8 time constants of the
+    lowest elastic mode (1 / (zeta omega) = 2 s at 1.6 Hz, 5 %) after the ramp."""
+    time = DT_S * np.arange(round(40.0 / DT_S) + 1)
+    return ideal.fly(TimeSignals(time, -np.clip(time / 2.0, 0.0, 1.0), ("w",)))
+
+
+def test_uniform_gust_lift_is_strip_theory(ideal: Flight, held_gust: FlightRecord) -> None:
+    """dL = 1/2 rho V a c dy w over the strips between the first wing node and the tip."""
+    wing = ideal.aircraft.wing
+    loaded_span = wing.semi_span * (N_ELEMENTS - 1) / N_ELEMENTS  # node 1 to the tip, per wing
+    expected = 0.5 * SEA_LEVEL_DENSITY * AIRSPEED_M_S * 2 * math.pi * wing.chord * 2 * loaded_span
+    assert held_gust.loads.values[-1].sum() == pytest.approx(expected, rel=1e-12)
+    assert held_gust.loads.units[0] == "N"
+
+
+def test_held_gust_settles_to_the_static_solution(ideal: Flight, held_gust: FlightRecord) -> None:
+    model = ideal.model
+    loads, _ = vertical_force_loads(
+        model, range(1, N_ELEMENTS + 1), 0.25 * ideal.aircraft.wing.chord
+    )
+    static = static_response(model, loads @ held_gust.loads.values[-1])
+    labels = model.structural.dof_labels
+    final = held_gust.fuselage.values[-1]
+    # 30 of 126 modes: truncation and the remaining transient are far below 1e-5.
+    for name, label in (("z", "F.uz"), ("ry", "F.ry")):
+        exact = static[labels.index(label)]
+        assert final[held_gust.fuselage.names.index(name)] == pytest.approx(exact, rel=1e-5)
+
+
+def test_symmetric_gust_moves_only_heave_roll_pitch(held_gust: FlightRecord) -> None:
+    heave = np.abs(held_gust.fuselage.select(["z"]).values).max()
+    others = np.abs(held_gust.fuselage.select(["x", "y", "rx", "rz"]).values).max()
+    assert others < 1e-6 * heave
+
+
+def test_roll_gradient_alone_rolls_without_heave(ideal: Flight) -> None:
+    time = DT_S * np.arange(2001)
+    gust = TimeSignals(
+        time, np.column_stack([np.zeros(time.size), 0.02 * np.sin(2 * np.pi * time)]), ("w", "p")
+    )
+    record = ideal.fly(gust)
+    roll = np.abs(record.fuselage.select(["rx"]).values).max()
+    assert roll > 0.0
+    # Heave compared with the roll's motion at the wing tip, pitch with the roll itself.
+    assert np.abs(record.fuselage.channel("z")).max() < 1e-6 * roll * ideal.wingspan_m / 2
+    assert np.abs(record.fuselage.channel("ry")).max() < 1e-6 * roll
+
+
+def test_ideal_chain_records_the_open_circuit_voltages(held_gust: FlightRecord) -> None:
+    assert np.array_equal(held_gust.sensors.values, held_gust.open_circuit.values)
+    assert held_gust.sensors.names[0] == "V_R1"
+    assert held_gust.sensors.names[-1] == f"V_L{N_ELEMENTS}"
+
+
+def test_noise_is_40_db_below_and_seeded(aircraft) -> None:
+    flight = Flight(aircraft, chain=MeasurementChain(snr_db=40.0), n_modes=20)
+    first = flight.fly(Turbulence(), duration_s=20.0, dt=DT_S, seed=4)
+    noise = first.sensors.values - first.open_circuit.values
+    # 4001 x 20 samples: the standard deviation is estimated to about 1 / sqrt(2 N) = 0.1 %.
+    assert noise.std() / first.open_circuit.values.std() == pytest.approx(0.01, rel=0.01)
+    again = flight.fly(Turbulence(), duration_s=20.0, dt=DT_S, seed=4)
+    assert np.array_equal(again.sensors.values, first.sensors.values)
+    other = flight.fly(Turbulence(), duration_s=20.0, dt=DT_S, seed=4, noise_seed=5)
+    assert np.array_equal(other.open_circuit.values, first.open_circuit.values)
+    assert not np.array_equal(other.sensors.values, first.sensors.values)
+
+
+def test_given_forces_load_only_their_nodes(ideal: Flight) -> None:
+    time = DT_S * np.arange(400)
+    forces = TimeSignals(time, np.ones((400, 1)), (f"F_L{N_ELEMENTS}",))
+    record = ideal.fly(forces)
+    assert record.disturbance is None
+    loads = record.loads
+    assert np.array_equal(loads.channel(f"F_L{N_ELEMENTS}"), np.ones(400))
+    assert np.abs(loads.values).sum() == 400.0
+
+
+def test_discrete_gust_uses_the_flight_altitude(aircraft) -> None:
+    """The CS 25.341 design velocity at 3000 m, in true airspeed, peaks at t = start + H / V."""
+    flight = Flight(aircraft, altitude_m=3000.0, n_modes=10)
+    record = flight.fly(DiscreteGust(20.0, start_s=0.5), duration_s=3.0, dt=DT_S)
+    assert record.disturbance is not None
+    u_ref = 17.07 + (13.41 - 17.07) * 3000.0 / 4572.0  # m/s EAS, linear in altitude
+    sigma = (1.0 - 2.25577e-5 * 3000.0) ** 4.2559  # ISA density ratio
+    expected = u_ref * (20.0 / 107.0) ** (1.0 / 6.0) / math.sqrt(sigma)
+    w = record.disturbance.channel("w")
+    assert -w.min() == pytest.approx(expected, rel=1e-12)  # an up-gust is negative (z down)
+    assert record.time[np.argmin(w)] == pytest.approx(0.5 + 20.0 / AIRSPEED_M_S)
+
+
+def test_netcdf_round_trip(tmp_path, held_gust: FlightRecord) -> None:
+    path = tmp_path / "flight.nc"
+    held_gust.write(path)
+    back = read_flight(path)
+    for group, signals in held_gust.groups().items():
+        restored = back.groups()[group]
+        assert restored.names == signals.names
+        assert restored.units == signals.units
+        assert np.array_equal(restored.values, signals.values)
+    assert back.attributes["airspeed_m_s"] == AIRSPEED_M_S
+    dataset = held_gust.to_dataset()
+    assert dataset["V_R1"].attrs == {"units": "V", "group": "sensors"}
+    assert dataset["time"].attrs["units"] == "s"
+
+
+def test_the_readers_of_the_cli_read_a_flight_file(tmp_path, held_gust: FlightRecord) -> None:
+    from fusevib.io.data import read_signals
+
+    path = tmp_path / "flight.nc"
+    held_gust.write(path)
+    signals = read_signals(path)
+    assert signals.dt == pytest.approx(DT_S)
+    assert np.array_equal(signals.channel("z"), held_gust.fuselage.channel("z"))
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda f: f.fly(Turbulence(), dt=DT_S), "duration_s, dt: expected both"),
+        (lambda f: f.fly(Turbulence(), duration_s=1e6, dt=1e-4), "is more than 20000000"),
+        (
+            lambda f: f.fly("moderate", duration_s=1.0, dt=DT_S),
+            "disturbance: expected a Turbulence",
+        ),
+        (
+            lambda f: f.fly(TimeSignals(np.arange(3.0), np.ones(3), ("F_X1",))),
+            "disturbance: unknown channel 'F_X1'",
+        ),
+        (lambda f: f.discrete_system(-1.0), "dt: expected a positive number"),
+    ],
+)
+def test_bad_flights_are_named(ideal: Flight, call, message: str) -> None:
+    with pytest.raises(ValidationError, match=message):
+        call(ideal)
+
+
+def test_a_fixed_fuselage_cannot_fly(aircraft) -> None:
+    fixed = dataclasses.replace(
+        aircraft, supports=dataclasses.replace(aircraft.supports, kind=SupportKind.FIXED)
+    )
+    with pytest.raises(ValidationError, match="aircraft: its supports are 'fixed'"):
+        Flight(fixed)
+    with pytest.raises(ValidationError, match="airspeed_m_s: expected a positive number"):
+        Flight(aircraft, airspeed_m_s=0.0)
+    with pytest.raises(ValidationError, match="aircraft: expected an AircraftConfig"):
+        Flight("aircraft.toml")
