@@ -26,41 +26,36 @@ from typing import Any
 import numpy as np
 
 from fusevib.analysis.aircraft_response import static_response
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter_result import ChapterResult
 from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, reconstruct
-from fusevib.structure.aircraft import SupportKind, default_aircraft
+from fusevib.structure.aircraft import SupportKind
 from fusevib.structure.fe.aircraft_model import build_aircraft, uniform_wing_load
 from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 
 WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
-CASES = (  # (metrics key, title, supports, right wing N, left wing N, figure stem)
-    (
-        "fixed_50n_75n",
-        "fuselage fixed, 50 N / 75 N",
-        SupportKind.FIXED,
-        50.0,
-        75.0,
-        "ch5_static_fixed",
-    ),
-    (
-        "elastic_50n_100n",
-        "elastic supports, 50 N / 100 N",
-        SupportKind.ELASTIC,
-        50.0,
-        100.0,
-        "ch5_static_elastic",
-    ),
+CASES = (  # (metrics key, supports, right wing N, left wing N, figure stem)
+    ("fixed_50n_75n", SupportKind.FIXED, 50.0, 75.0, "ch5_static_fixed"),
+    ("elastic_50n_100n", SupportKind.ELASTIC, 50.0, 100.0, "ch5_static_elastic"),
 )
+#: How each case's supports are named in its title.
+SUPPORT_NAMES = {SupportKind.FIXED: "fuselage fixed", SupportKind.ELASTIC: "elastic supports"}
+
+
+def case_title(kind: SupportKind, right_n: float, left_n: float) -> str:
+    """A static case's title from its supports and its loads on the right and left wing (N)."""
+    return f"{SUPPORT_NAMES[kind]}, {right_n:g} N / {left_n:g} N"
 
 
 def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict[str, Any]]:
     """The two cases of the module docstring: figures, data and errors."""
     metrics: dict[str, dict[str, Any]] = {}
     base = default_aircraft()
-    for key, title, kind, right_n, left_n, stem in CASES:
+    for key, kind, right_n, left_n, stem in CASES:
+        title = case_title(kind, right_n, left_n)
         config = dataclasses.replace(base, supports=dataclasses.replace(base.supports, kind=kind))
         aircraft = build_aircraft(config)
         layout = PatchLayout.uniform(
@@ -95,7 +90,11 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
             }
             curves += [
                 (f"{label} wing, FE (mm)", relative * 1e3, "-"),
-                (f"{label} wing, rebuilt from 30 patches (mm)", rebuilt * 1e3, "--"),
+                (
+                    f"{label} wing, rebuilt from {layout.n_patches} patches (mm)",
+                    rebuilt * 1e3,
+                    "--",
+                ),
             ]
             columns += [w, relative, rebuilt]
             header += [f"{label}_w_fe_m", f"{label}_w_fe_root_frame_m", f"{label}_w_rebuilt_m"]
@@ -110,8 +109,8 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
         result.add_figure(
             figures_dir,
             f"{stem}.png",
-            f"Both wings' deflection, {title}: FE model and rebuilt from 30 patches per wing "
-            "(thesis Figs. 49-52).",
+            f"Both wings' deflection, {title}: FE model and rebuilt from {layout.n_patches} "
+            "patches per wing (thesis Figs. 49-52).",
             fig,
         )
         write_columns_csv(figures_dir / f"{stem}.csv", header, np.column_stack(columns))

@@ -8,13 +8,15 @@ from pathlib import Path
 import numpy as np
 import scipy.signal
 
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.loads.turbulence import Severity, SpectrumModel, generate, low_altitude_field, spectrum
 from fusevib.report import plots
 from fusevib.report.chapter_result import ChapterResult
-from fusevib.structure.aircraft import default_aircraft
 
 ALTITUDE_M, AIRSPEED_M_S, SEED = 100.0, 25.0, 8785
+#: Severity of the turbulence realised.
+SEVERITY = Severity.MODERATE
 
 
 def run_disturbances(
@@ -27,9 +29,7 @@ def run_disturbances(
     dt = 0.005
     duration = 400.0 if quick else 2000.0
     for model in SpectrumModel:
-        field = low_altitude_field(
-            ALTITUDE_M, AIRSPEED_M_S, Severity.MODERATE, wingspan_m=span, model=model
-        )
+        field = low_altitude_field(ALTITUDE_M, AIRSPEED_M_S, SEVERITY, wingspan_m=span, model=model)
         record = generate(field, duration_s=duration, dt=dt, seed=SEED)
         f, psd_w = scipy.signal.welch(record.channel("w"), fs=1 / dt, nperseg=2**13)
         _, psd_u = scipy.signal.welch(record.channel("u"), fs=1 / dt, nperseg=2**13)
@@ -43,7 +43,8 @@ def run_disturbances(
                 ("w, generated (Welch)", psd_w[band], "-"),
                 ("w, MIL-F-8785C", spectrum(field, "w", f[band]), "--"),
             ],
-            title=f"{model.value} turbulence, moderate, {ALTITUDE_M:.0f} m, {AIRSPEED_M_S:.0f} m/s",
+            title=f"{model.value} turbulence, {SEVERITY.value}, {ALTITUDE_M:.0f} m, "
+            f"{AIRSPEED_M_S:.0f} m/s",
             ylabel="PSD ((m/s)^2/Hz)",
         )
         result.add_figure(
