@@ -6,27 +6,86 @@ and the data behind them into a directory, and returns the metrics and compariso
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from fusevib.analysis.frequency import frf_full, frf_modal, frf_state_space
+from fusevib.analysis.frequency import frf_full
 from fusevib.analysis.modal import characteristic_polynomial, modal_analysis
 from fusevib.analysis.state_space import structural_state_space
 from fusevib.analysis.superposition import closed_form_response
 from fusevib.analysis.transient import Hold, simulate
 from fusevib.io.tables import write_columns_csv
 from fusevib.loads.deterministic import SineLoad
-from fusevib.presets import SineReading, thesis_3dof, thesis_eq_2_26_state_space
+from fusevib.presets import SineReading, thesis_3dof
 from fusevib.report import plots
 from fusevib.report import thesis_values as thesis
-from fusevib.report.chapter2_identification import identification_section
+from fusevib.report.chapter2_identification import (
+    ROUNDING_TOLERANCE,
+    ZERO_TOLERANCE,
+    frequency_response_section,
+    identification_section,
+    percent_text,
+    rounding_note,
+    shapes_agree,
+    within_rounding,
+)
 from fusevib.report.chapter_result import ChapterResult, comparison_row
 
-if TYPE_CHECKING:
-    pass
+#: Decay rates zeta*omega of the thesis's Eq. 2.17, as printed (1/s).
+EQ_2_17_DECAY_RATES = (0.6909, 2.3310, 2.3994)
+
+
+def ansys_note(relative_differences: Sequence[float]) -> str:
+    """Note of the Table 3 ANSYS rows from their relative differences (1)."""
+    worst = 100 * max(abs(r) for r in relative_differences)
+    if worst <= 100 * ROUNDING_TOLERANCE:
+        return f"the thesis's ANSYS model agrees with its own lumped model to {worst:.2g} %"
+    return f"the thesis's ANSYS model differs from its own lumped model by up to {worst:.1f} %"
+
+
+def shape_text(shape: Sequence[float] | np.ndarray) -> str:
+    """A mode shape as ``[1, 2.478, 1]``: three decimals, trailing zeros dropped."""
+
+    def one(value: float) -> str:
+        if abs(value) <= ZERO_TOLERANCE:
+            return "0"
+        return f"{value:.3f}".rstrip("0").rstrip(".")
+
+    return "[" + ", ".join(one(v) for v in shape) + "]"
+
+
+def mode_shape_note(printed: Sequence[float], ours: np.ndarray, matrix_agrees: bool) -> str:
+    """Note of an Eq. 2.7 row: the printed shape against fusevib's, both scaled to ``x1 = 1``."""
+    if shapes_agree(np.asarray(printed), ours):
+        at_rest = abs(ours[1]) <= ZERO_TOLERANCE * float(np.max(np.abs(ours)))
+        return f"Eq. 2.7's {shape_text(printed)} agrees" + (
+            ": the fuselage is at rest in this mode" if at_rest else ""
+        )
+    matrix = "right" if matrix_agrees else "wrong too"
+    return (
+        f"Eq. 2.7 is wrong for this mode ({shape_text(printed)} is not a mode; the solution of "
+        f"(K - w^2 M) x = 0 is {shape_text(ours)}); its mass-normalised matrix is {matrix}"
+    )
+
+
+def damping_note(eq_2_17: np.ndarray, eq_2_19: np.ndarray, model: np.ndarray) -> str:
+    """Which damping ratios Eqs. 2.17 and 2.19-2.21 imply, against the model's."""
+    rates = ", ".join(f"{r:.4f}" for r in EQ_2_17_DECAY_RATES)
+    against = "" if shapes_agree(eq_2_17, model) else f", not {percent_text(model)}"
+    return (
+        f"Eq. 2.17 uses {rates} ({percent_text(eq_2_17)} damping{against}); "
+        f"Eqs. 2.19-2.21 use {percent_text(eq_2_19)}"
+    )
+
+
+def damped_frequency_note(mode: int, printed: float, damped: float, undamped: float) -> str:
+    """Note of a damped-frequency row: rounding, the undamped frequency, or a difference."""
+    if abs(printed - undamped) < abs(printed - damped) and within_rounding(undamped, printed):
+        return f"the thesis uses the undamped {undamped:.2f} rad/s for mode {mode}"
+    return rounding_note(printed, damped)
 
 
 def _fuselage_time_case(
@@ -85,40 +144,51 @@ def run_chapter2(
     # --- Modal analysis (Table 3, Eqs. 2.5 and 2.7) ---------------------------------------
     progress("chapter 2: modal analysis")
     f = modal.natural_frequencies_hz
+    ansys_rows = []
     for r in range(3):
+        printed_hz = thesis.TABLE_3_THEORETICAL_HZ[r]
         rows.append(
             comparison_row(
                 f"mode {r + 1} natural frequency (Table 3, theoretical)",
-                thesis.TABLE_3_THEORETICAL_HZ[r],
+                printed_hz,
                 f[r],
                 "Hz",
-                "agrees to the thesis's rounding",
+                rounding_note(printed_hz, f[r], "agrees to the thesis's rounding"),
             )
         )
-        rows.append(
+        ansys_rows.append(
             comparison_row(
                 f"mode {r + 1} natural frequency (Table 3, ANSYS)",
                 thesis.TABLE_3_ANSYS_HZ[r],
                 f[r],
                 "Hz",
-                "the thesis's ANSYS model differs from its own lumped model by up to 0.8 %",
+                "",
             )
         )
-    ratios = modal.mode_shapes[1] / modal.mode_shapes[0]
+        rows.append(ansys_rows[-1])
+    for row in ansys_rows:
+        row["note"] = ansys_note([r["relative_difference"] for r in ansys_rows])
+    shapes = modal.mode_shapes / modal.mode_shapes[0]  # each mode scaled to x1 = 1
+    printed_matrix = np.array(thesis.MASS_NORMALISED_ROWS_ARE_MODES).T
+    matrix_agrees = shapes_agree(printed_matrix, modal.mode_shapes)
     for r in range(3):
-        printed = thesis.EQ_2_7_MODE_SHAPES[r][1]
+        printed_shape = thesis.EQ_2_7_MODE_SHAPES[r]
         rows.append(
             comparison_row(
                 f"mode {r + 1} shape x2/x1 (Eq. 2.7)",
-                printed,
-                ratios[r],
+                printed_shape[1],
+                shapes[1, r],
                 "1",
-                "Eq. 2.7 is wrong for modes 1 and 3 ([1, 1, 1] is not a mode; the solution of "
-                "(K - w^2 M) x = 0 is [1, 2.478, 1]); its mass-normalised matrix is right"
-                if r != 1
-                else "antisymmetric mode, fuselage at rest",
+                mode_shape_note(printed_shape, shapes[:, r], matrix_agrees),
             )
         )
+    antisymmetric = int(np.argmin(np.abs(shapes[1])))  # the mode with the fuselage at rest
+    printed_pair = "/".join(f"{v:g}" for v in printed_matrix[[0, 2], antisymmetric])
+    matrix_note = "the thesis prints this matrix with one row per mode; " + (
+        f"its slight asymmetry ({printed_pair}) is rounding"
+        if matrix_agrees
+        else "it differs from fusevib's by more than rounding"
+    )
     for r in range(3):
         for i, dof in enumerate(model.dof_labels):
             rows.append(
@@ -127,8 +197,7 @@ def run_chapter2(
                     thesis.MASS_NORMALISED_ROWS_ARE_MODES[r][i],
                     modal.mode_shapes[i, r],
                     "kg^-1/2",
-                    "the thesis prints this matrix with one row per mode; its slight asymmetry "
-                    "(0.4997/-0.5003) is rounding",
+                    matrix_note,
                 )
             )
     poly = characteristic_polynomial(model)
@@ -170,7 +239,7 @@ def run_chapter2(
                 thesis.Q_STEP[r],
                 Q_step[r],
                 "N kg^-1/2",
-                "rounding",
+                rounding_note(thesis.Q_STEP[r], Q_step[r]),
             )
         )
         rows.append(
@@ -179,9 +248,9 @@ def run_chapter2(
                 thesis.Q_SINE_AMPLITUDE[r],
                 Q_sine[r],
                 "N kg^-1/2",
-                "exactly 0 for equal wing forces on the antisymmetric mode"
-                if r == 1
-                else "rounding",
+                "0 to round-off for equal wing forces on the antisymmetric mode"
+                if abs(Q_sine[r]) <= ZERO_TOLERANCE * np.max(np.abs(Q_sine))
+                else rounding_note(thesis.Q_SINE_AMPLITUDE[r], Q_sine[r]),
             )
         )
     dt = 0.001 if quick else 0.0005
@@ -199,6 +268,12 @@ def run_chapter2(
             )
         )
     sigma = modal.damping_ratios * modal.natural_frequencies_rad_s
+    omega_n = modal.natural_frequencies_rad_s
+    decay_note = damping_note(
+        np.array(EQ_2_17_DECAY_RATES) / omega_n,
+        np.array(thesis.STEP_DECAY_RATES) / omega_n,
+        modal.damping_ratios,
+    )
     for r, order in enumerate((0, 1, 2)):
         rows.append(
             comparison_row(
@@ -206,7 +281,7 @@ def run_chapter2(
                 thesis.STEP_DECAY_RATES[r],
                 sigma[order],
                 "1/s",
-                "Eq. 2.17 uses 0.6909, 2.3310, 2.3994 (2 %, not 5 %); Eqs. 2.19-2.21 use 5 %",
+                decay_note,
             )
         )
         rows.append(
@@ -215,7 +290,12 @@ def run_chapter2(
                 thesis.STEP_DAMPED_FREQUENCIES[r],
                 modal.damped_frequencies_rad_s[order],
                 "rad/s",
-                "the thesis uses the undamped 116.55 rad/s for mode 2" if r == 1 else "rounding",
+                damped_frequency_note(
+                    r + 1,
+                    thesis.STEP_DAMPED_FREQUENCIES[r],
+                    modal.damped_frequencies_rad_s[order],
+                    omega_n[order],
+                ),
             )
         )
     system = structural_state_space(model, preset.input_dofs)
@@ -228,11 +308,14 @@ def run_chapter2(
         simulated_label="fusevib exact state-space (ZOH)",
         printed=thesis.eq_2_20_fuselage_step(t),
         printed_label="thesis Eq. 2.20",
-        title="Fuselage response to the step load (-5 N on wing 1, -10 N on wing 2)",
+        title="Fuselage response to the step load ({:g} N on wing 1, {:g} N on wing 2)".format(
+            *step.forces.amplitudes
+        ),
         caption="Fuselage step response (thesis Fig. 10).",
     )
 
     # --- Sine response (Eqs. 2.18, 2.22-2.23) -----------------------------------------------
+    w = f"{sine.angular_frequency:g}"  # sin(w t), rad/s
     sine_gap, _ = _fuselage_time_case(
         result,
         figures_dir / "ch2_sine_fuselage",
@@ -242,8 +325,8 @@ def run_chapter2(
         simulated_label="fusevib exact state-space (FOH)",
         printed=thesis.eq_2_23_fuselage_sine(t),
         printed_label="thesis Eq. 2.23",
-        title="Fuselage response to -5 sin(10 t) N on both wings",
-        caption="Fuselage sine response (thesis Fig. 11). The load is sin(10 t), i.e. 10 rad/s, "
+        title=f"Fuselage response to {sine.forces.amplitudes[0]:g} sin({w} t) N on both wings",
+        caption=f"Fuselage sine response (thesis Fig. 11). The load is sin({w} t), i.e. {w} rad/s, "
         "as in the thesis's equations.",
     )
 
@@ -257,66 +340,19 @@ def run_chapter2(
     steady_amp_10hz = fuselage_amplitude(text_sine)
     rows.append(
         comparison_row(
-            "fuselage steady sine amplitude, sin(10 t) load (Eq. 2.23)",
+            f"fuselage steady sine amplitude, sin({w} t) load (Eq. 2.23)",
             thesis.EQ_2_23_STEADY_AMPLITUDE_M,
             steady_amp,
             "m",
-            "Eq. 2.23 multiplies a step response by sin(10 t); fusevib's value is "
-            "the exact steady-state amplitude |H_x2(10 rad/s)| F",
+            f"Eq. 2.23 multiplies a step response by sin({w} t); fusevib's value is "
+            f"the exact steady-state amplitude |H_x2({w} rad/s)| F",
         )
     )
 
-    # --- Eq. 2.26 state space and the FRF (Figs. 15-16) -------------------------------------
     progress("chapter 2: state space and frequency response")
-    eq226 = thesis_eq_2_26_state_space()
-    printed_poles = eq226.poles()
-    printed_poles = printed_poles[printed_poles.imag > 0]
-    printed_poles = printed_poles[np.argsort(np.abs(printed_poles))]
-    printed_zeta = -printed_poles.real / np.abs(printed_poles)
-    C_implied = -np.diag([2.0, 10.0, 2.0]) @ eq226.A[3:, 3:]
-    asymmetry = float(np.max(np.abs(C_implied - C_implied.T)))
-    n_freq = 201 if quick else 801
-    freqs = np.linspace(0.0, 40.0, n_freq)
-    both = np.array([1.0, 1.0])  # 1 N on both wings, as in the thesis's harmonic analysis
-    H_full = frf_full(model, preset.input_dofs, freqs).H[:, 1, :] @ both
-    H_modal = frf_modal(modal, preset.input_dofs, freqs).H[:, 1, :] @ both
-    H_printed = frf_state_space(eq226, freqs).H[:, 0, :] @ both
-    fig = plots.bode(
-        freqs,
-        [
-            ("fusevib (full matrices)", H_full, "-"),
-            ("fusevib (modal superposition)", H_modal, "--"),
-            ("thesis Eq. 2.26 as printed", H_printed, ":"),
-        ],
-        title="Fuselage receptance x2 / F, 1 N on both wings",
-        unit="m/N",
+    eq_2_26, eq_2_26_note = frequency_response_section(
+        preset, modal, result, figures_dir, quick=quick
     )
-    result.add_figure(
-        figures_dir,
-        "ch2_frf_fuselage.png",
-        "Bode magnitude and phase of the fuselage response (thesis Figs. 15-16).",
-        fig,
-    )
-    write_columns_csv(
-        figures_dir / "ch2_frf_fuselage.csv",
-        [
-            "frequency_hz",
-            "mag_full_m_per_N",
-            "phase_full_deg",
-            "mag_thesis_eq_2_26_m_per_N",
-            "phase_thesis_eq_2_26_deg",
-        ],
-        np.column_stack(
-            [
-                freqs,
-                np.abs(H_full),
-                np.degrees(np.angle(H_full)),
-                np.abs(H_printed),
-                np.degrees(np.angle(H_printed)),
-            ]
-        ),
-    )
-
     result.metrics = {
         "dof_labels": list(model.dof_labels),
         "natural_frequencies_hz": f.tolist(),
@@ -337,10 +373,7 @@ def run_chapter2(
             "closed_form_vs_state_space_foh_max_relative_difference": sine_gap,
             "dt_s": dt,
         },
-        "thesis_eq_2_26": {
-            "damping_ratios": printed_zeta.tolist(),
-            "implied_damping_matrix_max_asymmetry_n_s_per_m": asymmetry,
-        },
+        "thesis_eq_2_26": eq_2_26,
     }
     id_rows, id_figures, id_metrics, id_notes = identification_section(
         preset, figures_dir, dt=dt, quick=quick, row=comparison_row, progress=progress
@@ -349,20 +382,22 @@ def run_chapter2(
     result.figures.extend(id_figures)
     result.metrics["identification"] = id_metrics
     result.notes = [
-        "Eq. 2.7 prints mode shapes [1, 1, 1], [1, 0, -1], [1, -0.4, 1]; the modes of the "
-        "thesis's own M and K are [1, 2.478, 1], [1, 0, -1], [1, -0.161, 1] (its "
-        "mass-normalised matrix agrees with fusevib).",
-        "The text calls the sine load '10 Hz' but the equations use sin(10 t): 10 rad/s. "
+        "Eq. 2.7 prints mode shapes "
+        + ", ".join(shape_text(printed) for printed in thesis.EQ_2_7_MODE_SHAPES)
+        + "; the modes of the thesis's own M and K are "
+        + ", ".join(shape_text(shapes[:, r]) for r in range(3))
+        + f" (its mass-normalised matrix {'agrees' if matrix_agrees else 'disagrees'} "
+        "with fusevib).",
+        f"The text calls the sine load '{text_sine.frequency_hz:g} Hz' but the equations use "
+        f"sin({w} t): {w} rad/s. "
         f"fusevib follows the equations (steady fuselage amplitude {steady_amp * 1e3:.4f} mm); "
-        f"at 10 Hz it would be {steady_amp_10hz * 1e3:.5f} mm (`--sine-reading text`).",
-        "Eqs. 2.22-2.23 multiply a step-type response by sin(10 t); fusevib evaluates the "
-        "Duhamel integral of the sine exactly (steady state plus the free decay that starts it from rest).",
-        "Table 4 / Eq. 2.26 use inconsistent dashpot values (b2 = 14.1436 N s/m in the wing rows, "
-        f"31.626 N s/m in the fuselage row): the implied damping matrix is asymmetric by {asymmetry:.2f} N s/m, "
-        "and its modal damping ratios are "
-        + ", ".join(f"{z:.4f}" for z in printed_zeta)
-        + " instead of 0.05. fusevib uses the symmetric modal damping C = M X diag(2 zeta omega) X^T M.",
-        "Eq. 2.17 uses decay rates of 2 % damping while Eqs. 2.19-2.21 use 5 %.",
+        f"at {text_sine.frequency_hz:g} Hz it would be {steady_amp_10hz * 1e3:.5f} mm "
+        "(`--sine-reading text`).",
+        f"Eqs. 2.22-2.23 multiply a step-type response by sin({w} t); fusevib evaluates the "
+        "Duhamel integral of the sine exactly (steady state plus the free decay that starts it "
+        "from rest).",
+        eq_2_26_note,
+        decay_note + ".",
         *id_notes,
     ]
     return result
