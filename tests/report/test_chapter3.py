@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from fusevib.report.chapter3 import run_chapter3
+from fusevib.report.chapter3 import ROUND_OFF, not_excited_note, run_chapter3
 
 
 @pytest.fixture(scope="module")
@@ -37,3 +37,23 @@ def test_figures_are_written(chapter: object, tmp_path: Path) -> None:
         "ch3_frf.png",
         "ch3_identified.png",
     ]
+
+
+def test_notes_quote_the_metrics(chapter: object) -> None:
+    metrics = chapter.metrics["identification"]  # type: ignore[attr-defined]
+    first, second = chapter.notes  # type: ignore[attr-defined]
+    assert f"at zero (largest value {metrics['not_excited_max_abs']:.1e})" in first
+    for case in ("validation step -6 N / -12 N", "validation sine -6 N, 10 Hz"):
+        fits = ", ".join(f"{k} {v:.2f} %" for k, v in metrics["fit_percent"][case].items())
+        assert f"{case}: {fits}" in second
+    # Thesis Ch. 3: five load points per wing, so ten force inputs.
+    assert "with 5 points per wing" in second
+    assert "a 10-input model" in second
+
+
+def test_not_excited_wording_follows_the_round_off_threshold() -> None:
+    excited = 1e-3
+    assert "at zero" in not_excited_note(0.5 * ROUND_OFF * excited, excited)
+    moved = not_excited_note(1e-6, excited)
+    assert "move the fuselage fore-aft, sideways or in yaw by up to 1.0e-06" in moved
+    assert "(1.0e-03 of the heave, roll and pitch)" in moved

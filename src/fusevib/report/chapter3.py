@@ -28,6 +28,7 @@ import numpy as np
 
 from fusevib.analysis.aircraft_response import (
     CASES,
+    POINTS_PER_WING,
     AircraftLoadCase,
     aircraft_state_space,
     case_forces,
@@ -38,11 +39,11 @@ from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
-from fusevib.identification.simulation import simulate_model
+from fusevib.identification.simulation import discrete_response
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter_result import ChapterResult
-from fusevib.structure.aircraft import default_aircraft
 from fusevib.structure.fe.aircraft_model import (
     FUSELAGE_DOFS,
     AircraftModel,
@@ -57,6 +58,39 @@ DT_S = 1e-3
 DURATION_S = 5.0
 N_MODES = 40
 SEED = 3
+#: A motion this small relative to the largest of its kind (across the cases) is round-off:
+#: the DOF does not move (1).
+ROUND_OFF = 1e-9
+#: Force on each wing of the FRF case, spread evenly over its load points (N).
+FRF_FORCE_PER_WING_N = 1.0
+#: Upper end of the FRF band, which starts at 0 Hz (Hz).
+FRF_MAX_HZ = 40.0
+
+
+def not_excited_note(largest: float, excited: float) -> str:
+    """Note on the fuselage DOF vertical forces leave alone, from their largest motion.
+
+    Parameters
+    ----------
+    largest : float
+        Largest |motion| of the fore-aft, side and yaw DOF over the cases (m or rad).
+    excited : float
+        Largest |motion| of the heave, roll and pitch DOF over the cases (m or rad).
+    """
+    if largest <= ROUND_OFF * excited:
+        effect = (
+            "leave the fuselage's fore-aft, side and yaw motion at zero "
+            f"(largest value {largest:.1e})"
+        )
+    else:
+        effect = (
+            f"move the fuselage fore-aft, sideways or in yaw by up to {largest:.1e} "
+            f"({largest / excited:.1e} of the heave, roll and pitch)"
+        )
+    return (
+        f"Vertical forces on the mirror-symmetric aircraft {effect}; the thesis plots all six. "
+        "The identified model covers heave, roll and pitch."
+    )
 
 
 def run_chapter3(
@@ -80,9 +114,10 @@ def run_chapter3(
         CASES[case].label: (case.value, case_forces(case, t), discrete[CASES[case].hold])
         for case in AircraftLoadCase
     }
-    responses = {name: simulate_model(disc, u)[0][:, :6] for name, (_, u, disc) in cases.items()}
+    responses = {name: discrete_response(disc, u)[0][:, :6] for name, (_, u, disc) in cases.items()}
     out_index = [FUSELAGE_DOFS.index(d) for d in EXCITED]
-    for name, stem in (("step -10 N / -20 N", "ch3_step"), ("sine 10 N, 10 Hz", "ch3_sine")):
+    step, validation = CASES[AircraftLoadCase.STEP], CASES[AircraftLoadCase.VALIDATION_STEP]
+    for name, stem in ((step.label, "ch3_step"), (CASES[AircraftLoadCase.SINE].label, "ch3_sine")):
         y = responses[name]
         fig = plots.time_comparison(
             t,
@@ -105,12 +140,12 @@ def run_chapter3(
             ["time_s", *[d.replace("F.", "") for d in FUSELAGE_DOFS]],
             np.column_stack([t, y]),
         )
-    # FRF: 1 N on each wing, spread over its five points.
+    # FRF: FRF_FORCE_PER_WING_N on each wing, spread over its points.
     # From 0 Hz: the unrestrained fore-aft rigid mode, at 0 Hz, is not excited by vertical
     # forces and is not in the model.
-    freqs = np.linspace(0.0, 40.0, 201 if quick else 801)
+    freqs = np.linspace(0.0, FRF_MAX_HZ, 201 if quick else 801)
     frf = frf_state_space(system, freqs)
-    both = np.full(10, 0.2)
+    both = np.full(2 * POINTS_PER_WING, FRF_FORCE_PER_WING_N / POINTS_PER_WING)
     H = (frf.H @ both)[:, :6]  # fuselage DOF
     fig = plots.bode(
         freqs,
@@ -118,13 +153,14 @@ def run_chapter3(
             ("heave z (m/N)", H[:, FUSELAGE_DOFS.index("F.uz")], "-"),
             ("pitch ry (rad/N)", H[:, FUSELAGE_DOFS.index("F.ry")], "--"),
         ],
-        title="Fuselage response to 1 N on each wing",
+        title=f"Fuselage response to {FRF_FORCE_PER_WING_N:g} N on each wing",
         unit="per N",
     )
     result.add_figure(
         figures_dir,
         "ch3_frf.png",
-        "Fuselage FRF, 1 N on each wing, 0-40 Hz (thesis Figs. 34-35).",
+        f"Fuselage FRF, {FRF_FORCE_PER_WING_N:g} N on each wing, 0-{FRF_MAX_HZ:g} Hz "
+        "(thesis Figs. 34-35).",
         fig,
     )
     write_columns_csv(
@@ -144,7 +180,7 @@ def run_chapter3(
     rng = np.random.default_rng(SEED)
     n_train = 10000 if quick else 20000
     u_train = 10.0 * rng.standard_normal((n_train, 10))
-    y_train = simulate_model(zoh, u_train)[0][:, out_index]
+    y_train = discrete_response(zoh, u_train)[0][:, out_index]
     noise = rng.standard_normal(y_train.shape) * y_train.std(axis=0) * 1e-2  # 40 dB
     estimator = SubspaceID(max_order=30).fit(
         u_train,
@@ -163,30 +199,30 @@ def run_chapter3(
     for name, (_, u, _) in cases.items():
         truth = responses[name][:, out_index]
         # A DOF a case does not move (roll under equal loads on both wings) has no fit.
-        moved = np.sqrt(np.mean(truth**2, axis=0)) > 1e-9 * scale
+        moved = np.sqrt(np.mean(truth**2, axis=0)) > ROUND_OFF * scale
         names_out = list(estimator.model_.output_names)
-        predicted_case = simulate_model(estimator.model_, u)[0]
+        predicted_case = discrete_response(estimator.model_, u)[0]
         values = fit_percent(truth[:, moved], predicted_case[:, moved])
         kept = [k for k, keep in zip(names_out, moved, strict=True) if keep]
         fits[name] = {k: float(v) for k, v in zip(kept, values, strict=True)}
         silent[name] = [k for k, keep in zip(names_out, moved, strict=True) if not keep]
-    validation = "validation step -6 N / -12 N"
-    predicted = simulate_model(estimator.model_, cases[validation][1])[0]
+    predicted = discrete_response(estimator.model_, cases[validation.label][1])[0]
     fig = plots.time_comparison(
         t,
         [
-            ("heave z, FE model (mm)", responses[validation][:, out_index[0]] * 1e3, "-"),
+            ("heave z, FE model (mm)", responses[validation.label][:, out_index[0]] * 1e3, "-"),
             ("heave z, identified (mm)", predicted[:, 0] * 1e3, "--"),
-            ("roll rx, FE model (mrad)", responses[validation][:, out_index[1]] * 1e3, "-"),
+            ("roll rx, FE model (mrad)", responses[validation.label][:, out_index[1]] * 1e3, "-"),
             ("roll rx, identified (mrad)", predicted[:, 1] * 1e3, "--"),
         ],
-        title="Validation step (-6 N / -12 N), not fitted on: identified model vs FE model",
+        title=f"Validation step ({validation.right_n:g} N / {validation.left_n:g} N), not fitted "
+        "on: identified model vs FE model",
         ylabel="mm or mrad",
     )
     result.add_figure(
         figures_dir,
         "ch3_identified.png",
-        "The 10-force identified model on the validation step case.",
+        f"The {len(input_names)}-force identified model on the validation step case.",
         fig,
     )
     write_columns_csv(
@@ -205,15 +241,13 @@ def run_chapter3(
             + [
                 column
                 for k in range(3)
-                for column in (responses[validation][:, out_index[k]], predicted[:, k])
+                for column in (responses[validation.label][:, out_index[k]], predicted[:, k])
             ]
         ),
     )
-    untouched = float(
-        max(
-            np.max(np.abs(r[:, [FUSELAGE_DOFS.index(d) for d in NOT_EXCITED]]))
-            for r in responses.values()
-        )
+    untouched, excited = (
+        float(max(np.max(np.abs(r[:, index])) for r in responses.values()))
+        for index in ([FUSELAGE_DOFS.index(d) for d in NOT_EXCITED], out_index)
     )
     result.metrics = {
         "n_dof": model.n_dof,
@@ -226,8 +260,7 @@ def run_chapter3(
             "chordwise_offset_m": 0.25 * config.wing.chord,
         },
         "steady_state_step": {
-            d: float(responses["step -10 N / -20 N"][-1, FUSELAGE_DOFS.index(d)])
-            for d in FUSELAGE_DOFS
+            d: float(responses[step.label][-1, FUSELAGE_DOFS.index(d)]) for d in FUSELAGE_DOFS
         },
         "identification": {
             "order": estimator.order_,
@@ -238,12 +271,11 @@ def run_chapter3(
         },
     }
     result.notes = [
-        "Vertical forces on the mirror-symmetric aircraft leave the fuselage's fore-aft, side and "
-        f"yaw motion at zero (largest value {untouched:.1e}); the thesis plots all six. The "
-        "identified model covers heave, roll and pitch.",
-        "The thesis identifies from its step and sine records; with five points per wing "
-        "loaded by one time history they cannot determine a ten-input model. fusevib "
-        "identifies from random forces at the ten points and validates on the thesis's cases: "
+        not_excited_note(untouched, excited),
+        "The thesis identifies from its step and sine records; with "
+        f"{POINTS_PER_WING} points per wing loaded by one time history they cannot determine a "
+        f"{len(input_names)}-input model. fusevib identifies from random forces at the "
+        f"{len(input_names)} points and validates on the thesis's cases: "
         + "; ".join(
             f"{case}: " + ", ".join(f"{k} {v:.2f} %" for k, v in fit.items())
             for case, fit in fits.items()
