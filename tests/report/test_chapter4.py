@@ -6,7 +6,17 @@ from pathlib import Path
 
 import pytest
 
-from fusevib.report.chapter4 import run_chapter4
+from fusevib.report.chapter4 import (
+    ACCURATE_TOLERANCE,
+    CLAMP_TOLERANCE,
+    CORRECTION_GAIN,
+    correction_note,
+    far_clamp_sentence,
+    harmonic_note,
+    run_chapter4,
+)
+from fusevib.report.chapter4_studies import DECAY_TOLERANCE, decay_caption
+from fusevib.sensing.reconstruction import ThesisCorrection
 
 
 @pytest.fixture(scope="module")
@@ -60,3 +70,63 @@ def test_fe_wing_and_the_high_pass(chapter: object, tmp_path: Path) -> None:
     names = [name for name, _, _ in chapter.figures]  # type: ignore[attr-defined]
     assert "ch4_harmonic_admittance.png" in names
     assert "ch4_step_high_pass.png" in names
+
+
+def test_notes_quote_the_metrics(chapter: object) -> None:
+    metrics, notes = chapter.metrics, chapter.notes  # type: ignore[attr-defined]
+    wing, beam = metrics["wing_cantilever"], metrics["clamped_clamped_beam"]
+    assert (
+        f"its largest error is {100 * wing['thesis_method_max_error_relative']:.1f} % of the tip "
+        f"deflection against {100 * wing['fusevib_max_error_relative']:.3f} %"
+    ) in notes[0]
+    assert (
+        f"beam {100 * beam['thesis_method_max_error_relative']:.0f} % against "
+        f"{100 * beam['fusevib_max_error_relative']:.2f} %"
+    ) in notes[0]
+    fe = metrics["fe_wing_750n"]["max_error_relative"]
+    correction = next(n for n in notes if n.startswith("The thesis's correction factor"))
+    # Thesis Appendix B: patches 17 to 30 get the slope of patch 16 or 17 added.
+    assert "from patch 17 of 30 on, each slope gets the slope of patch 16 or 17 added" in correction
+    assert f"leaves the largest error at {100 * fe['thesis_corrected']:.3g} %" in correction
+    assert correction.endswith("the equation, not the sensor, is wrong.")
+    harmonic = metrics["harmonic_cantilever"]
+    shape = next(n for n in notes if n.startswith("Harmonic cantilever"))
+    assert (
+        f"shape within {100 * harmonic['shape_298_hz_max_error_relative']:.1f} % (coarse" in shape
+    )
+    assert "curvature of mode 3" in shape  # 298 Hz lies between the 3rd and 4th modes
+
+
+def test_captions_follow_the_numbers(chapter: object) -> None:
+    captions = {name: caption for name, caption, _ in chapter.figures}  # type: ignore[attr-defined]
+    # The thesis method's clamped-clamped curve is antisymmetric: a slope at the far clamp.
+    assert "does not meet the far clamp's zero slope" in captions["ch4_clamped_clamped_beam.png"]
+    assert captions["ch4_step_high_pass.png"].endswith("which decays as exp(-t / tau).")
+
+
+def test_correction_note_wording_follows_its_thresholds() -> None:
+    helps = correction_note(ThesisCorrection(), 0.45, 0.45 * (1 - 2 * CORRECTION_GAIN), 1e-4)
+    assert "brings the largest error from 45 % down to 36 %" in helps
+    stays = correction_note(ThesisCorrection(), 0.45, 0.45 * (1 - 0.5 * CORRECTION_GAIN), 1e-4)
+    assert "leaves the largest error at 42.8 % (45 % without it)" in stays
+    assert stays.endswith("the equation, not the sensor, is wrong.")
+    inaccurate = correction_note(ThesisCorrection(), 0.45, 0.44, 2 * ACCURATE_TOLERANCE)
+    assert inaccurate.endswith("without it).")
+
+
+def test_far_clamp_and_coarse_shape_wording_follow_their_thresholds() -> None:
+    assert far_clamp_sentence(0.02 + 0.5 * CLAMP_TOLERANCE, 0.02).endswith("meets the far clamp.")
+    missed = far_clamp_sentence(-0.36, 0.018)
+    assert "its deflection changes by 36 % of the largest, the closed form's by 1.8 %" in missed
+    harmonic = {
+        "admittance_max_error_relative": 0.001,
+        "shape_298_hz_max_error_relative": 0.5 * ACCURATE_TOLERANCE,
+        "shape_298_hz_modal_method_max_error_relative": 0.001,
+        "shape_298_hz_thesis_method_max_error_relative": 2.0,
+        "natural_frequencies_below_800_hz": [15.0, 94.0, 263.0, 515.0],
+    }
+    assert "coarse" not in harmonic_note(harmonic)
+    harmonic["shape_298_hz_max_error_relative"] = 2 * ACCURATE_TOLERANCE
+    assert "(coarse: " in harmonic_note(harmonic)
+    assert decay_caption(30, 0.5 * DECAY_TOLERANCE).endswith("which decays as exp(-t / tau).")
+    assert "departs from exp(-t / tau)" in decay_caption(30, 2 * DECAY_TOLERANCE)

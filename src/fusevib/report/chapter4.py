@@ -17,26 +17,122 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter4_studies import (
+    HARMONIC_BAND_HZ,
+    HARMONIC_PATCHES,
     MODAL_MODES,
+    SHAPE_HZ,
+    STEEL_E_PA,
+    STEEL_L_M,
+    STEEL_SIDE_M,
     convergence_table,
     fe_wing_uniform_load,
     harmonic_cantilever,
     step_through_the_chain,
 )
+from fusevib.report.chapter4_studies import WING_LOAD_N as FE_WING_LOAD_N
 from fusevib.report.chapter_result import ChapterResult
 from fusevib.sensing.piezo import PatchLayout, patch_voltages
-from fusevib.sensing.reconstruction import Boundary, Method, reconstruct
-from fusevib.structure.aircraft import default_aircraft
+from fusevib.sensing.reconstruction import Boundary, Method, ThesisCorrection, reconstruct
 
 WING_LOAD_N = 750.0  # thesis Ch. 4 wing case
 BEAM_LOAD_N = 5000.0  # thesis Table 9 case
 WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
+#: Patches on the cantilever wing and on the clamped-clamped beam (thesis Ch. 4).
+WING_PATCHES, BEAM_PATCHES = 30, 25
+#: Largest error of a rebuilt deflection, relative to the largest true deflection, that the
+#: report calls accurate (1).
+ACCURATE_TOLERANCE = 1e-2
+#: Largest error of the deflection change over the patch next to a clamp (its slope there),
+#: relative to the largest true deflection, that counts as meeting the clamp (1).
+CLAMP_TOLERANCE = 1e-2
+#: Smallest fall of the thesis method's largest error, relative to its error without the
+#: correction factor, that the report credits to the correction factor (1).
+CORRECTION_GAIN = 0.1
+
+
+def far_clamp_sentence(rebuilt_change: float, true_change: float) -> str:
+    """Whether the thesis method meets the far clamp's zero slope.
+
+    Parameters
+    ----------
+    rebuilt_change, true_change : float
+        Change of the thesis method's and of the true deflection over the last patch, relative
+        to the largest true deflection (1).
+    """
+    if abs(rebuilt_change - true_change) <= CLAMP_TOLERANCE:
+        return "The thesis method meets the far clamp."
+    return (
+        "The thesis method does not meet the far clamp's zero slope: over the last patch its "
+        f"deflection changes by {100 * abs(rebuilt_change):.0f} % of the largest, the closed "
+        f"form's by {100 * abs(true_change):.1f} %."
+    )
+
+
+def correction_note(
+    correction: ThesisCorrection, without: float, corrected: float, curvature: float
+) -> str:
+    """Note on the thesis's correction factor from the FE wing's largest errors (1).
+
+    Parameters
+    ----------
+    correction : ThesisCorrection
+        The correction as applied.
+    without, corrected, curvature : float
+        Largest error / largest FE deflection of the thesis method without and with the
+        correction, and of fusevib's curvature method, from the same voltages.
+    """
+    references = correction.references
+    sources = " or ".join(str(p) for p in sorted(set(references.values())))
+    text = (
+        f"The thesis's correction factor (Appendix B: from patch {min(references)} of "
+        f"{max(references)} on, each slope gets the slope of patch {sources} added, divided by "
+        "a factor its text has lost) is applied as transcribed, with divisor "
+        f"{correction.divisor:g}. On the FE wing it "
+    )
+    if corrected > (1.0 - CORRECTION_GAIN) * without:
+        text += (
+            f"leaves the largest error at {100 * corrected:.3g} % "
+            f"({100 * without:.3g} % without it)"
+        )
+    else:
+        text += (
+            f"brings the largest error from {100 * without:.3g} % down to {100 * corrected:.3g} %"
+        )
+    if curvature <= ACCURATE_TOLERANCE < corrected:
+        return (
+            text + f", while the same voltages give {100 * curvature:.3g} % by curvature: the "
+            "equation, not the sensor, is wrong."
+        )
+    return text + "."
+
+
+def harmonic_note(harmonic: dict[str, Any]) -> str:
+    """Note on the harmonic cantilever from its metrics (coarse above ACCURATE_TOLERANCE)."""
+    shape_error = harmonic["shape_298_hz_max_error_relative"]
+    below = sum(f < SHAPE_HZ for f in harmonic["natural_frequencies_below_800_hz"])
+    coarse = (
+        " (coarse: curvature is second order in the patch length, and "
+        f"{HARMONIC_PATCHES} patches are few for the curvature of mode {below})"
+        if shape_error > ACCURATE_TOLERANCE
+        else ""
+    )
+    return (
+        "Harmonic cantilever, {:g}-{:g} Hz: ".format(*HARMONIC_BAND_HZ)
+        + f"the tip admittance rebuilt from {HARMONIC_PATCHES} patches is within "
+        f"{100 * harmonic['admittance_max_error_relative']:.2f} % of the peak of Eq. 4.9 across "
+        f"the band; the {SHAPE_HZ:g} Hz shape within {100 * shape_error:.1f} %{coarse} and "
+        f"{100 * harmonic['shape_298_hz_modal_method_max_error_relative']:.2g} % with the "
+        f"beam's {MODAL_MODES} modes; the thesis method is off by "
+        f"{100 * harmonic['shape_298_hz_thesis_method_max_error_relative']:.0f} %."
+    )
 
 
 def _case(
@@ -47,8 +143,13 @@ def _case(
     exact: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     boundary: Boundary,
     title: str,
-    caption: str,
+    caption: Callable[[float, float], str],
 ) -> dict[str, float]:
+    """Rebuild one closed-form case from its patch voltages and draw it.
+
+    ``caption(rebuilt_change, true_change)`` makes the caption from the change of the thesis
+    method's and of the true deflection over the last patch, relative to the largest deflection.
+    """
     x = layout.boundaries
     fine = np.linspace(x[0], x[-1], 400)
     w, slope = exact(x)
@@ -83,7 +184,8 @@ def _case(
         label="thesis Eqs. 4.6-4.7 as printed",
     )
     ax.legend(loc="best", fontsize="small")
-    result.add_figure(figures_dir, f"{stem}.png", caption, fig)
+    changes = [float((curve[-1] - curve[-2]) / scale) for curve in (thesis, w)]
+    result.add_figure(figures_dir, f"{stem}.png", caption(*changes), fig)
     write_columns_csv(
         figures_dir / f"{stem}.csv",
         [
@@ -119,13 +221,16 @@ def run_chapter4(
         result,
         figures_dir,
         "ch4_wing_cantilever",
-        PatchLayout.uniform(0.0, L, 30, h_b=WING_SKIN_M),
+        PatchLayout.uniform(0.0, L, WING_PATCHES, h_b=WING_SKIN_M),
         cantilever,
         Boundary.CANTILEVER,
-        f"Wing, {L} m, 30 patches, {WING_LOAD_N:.0f} N at the tip",
-        "Deflection of the cantilever wing rebuilt from 30 patches (thesis Figs. 45-47).",
+        f"Wing, {L} m, {WING_PATCHES} patches, {WING_LOAD_N:.0f} N at the tip",
+        lambda *_: (
+            f"Deflection of the cantilever wing rebuilt from {WING_PATCHES} patches "
+            "(thesis Figs. 45-47)."
+        ),
     )
-    Lb, b, h, E = 2.5, 0.115, 0.115, 2e11  # thesis Table 9
+    Lb, b, h, E = STEEL_L_M, STEEL_SIDE_M, STEEL_SIDE_M, STEEL_E_PA  # thesis Table 9
     EIb = E * b * h**3 / 12
 
     def clamped(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -139,15 +244,19 @@ def run_chapter4(
         result,
         figures_dir,
         "ch4_clamped_clamped_beam",
-        PatchLayout.uniform(0.0, Lb, 25, h_b=h),
+        PatchLayout.uniform(0.0, Lb, BEAM_PATCHES, h_b=h),
         clamped,
         Boundary.CLAMPED_CLAMPED,
-        "Steel beam (Table 9), clamped-clamped, 25 patches, 5000 N at mid-span",
-        "Deflection of the clamped-clamped steel beam rebuilt from 25 patches (thesis Fig. 42). "
-        "The thesis method cannot satisfy the far clamp.",
+        f"Steel beam (Table 9), clamped-clamped, {BEAM_PATCHES} patches, "
+        f"{BEAM_LOAD_N:.0f} N at mid-span",
+        lambda *changes: (
+            "Deflection of the clamped-clamped steel beam rebuilt from "
+            f"{BEAM_PATCHES} patches (thesis Fig. 42). {far_clamp_sentence(*changes)}"
+        ),
     )
     studies(result, figures_dir, EI, quick=quick)
     wc, cc = result.metrics["wing_cantilever"], result.metrics["clamped_clamped_beam"]
+    fe_errors = result.metrics["fe_wing_750n"]["max_error_relative"]
     result.notes[:0] = [
         "A uniform-electrode patch measures the change of slope over its length (thesis Eq. 4.3), "
         "not a slope: Eq. 4.6 reads it as a slope, and Eq. 4.7 then sums slope changes into the "
@@ -157,10 +266,12 @@ def run_chapter4(
         f"clamped-clamped beam {cc['thesis_method_max_error_relative'] * 100:.0f} % against "
         f"{cc['fusevib_max_error_relative'] * 100:.2f} %.",
         "Eq. 4.6 is not dimensionally consistent: h_s^2 (m^2) is added to h_s h_b h31 (V).",
-        "The thesis's correction factor (Appendix B: from patch 17 of 30 on, each slope gets "
-        "the slope of patch 16 or 17 added, divided by a factor its text has lost) is applied "
-        "as transcribed, with divisor 1. It patches the outer wing and leaves the inner "
-        "error, where the largest difference lies: the equation, not the sensor, is wrong.",
+        correction_note(
+            ThesisCorrection(),
+            fe_errors["thesis"],
+            fe_errors["thesis_corrected"],
+            fe_errors["curvature"],
+        ),
         "Table 8 (the harmonic case's beam) is missing from the thesis's text; the Table 9 "
         "steel section as a cantilever stands in for it.",
     ]
@@ -195,18 +306,10 @@ def studies(result: ChapterResult, figures_dir: Path, EI: float, *, quick: bool)
     result.metrics["step_high_pass"] = step_through_the_chain(figures_dir, result)
     harmonic, wing = result.metrics["harmonic_cantilever"], result.metrics["fe_wing_750n"]
     errors = wing["max_error_relative"]
+    result.notes.append(harmonic_note(harmonic))
     result.notes.append(
-        "Harmonic cantilever, 0-800 Hz: the tip admittance rebuilt from 25 patches is within "
-        f"{100 * harmonic['admittance_max_error_relative']:.2f} % of the peak of Eq. 4.9 across "
-        "the band; the 298 Hz shape within "
-        f"{100 * harmonic['shape_298_hz_max_error_relative']:.1f} % (curvature: second order "
-        "in the patch length, coarse for the third mode's curvature) and "
-        f"{100 * harmonic['shape_298_hz_modal_method_max_error_relative']:.2g} % with the "
-        "beam's ten modes; the thesis method is off by "
-        f"{100 * harmonic['shape_298_hz_thesis_method_max_error_relative']:.0f} %."
-    )
-    result.notes.append(
-        "FE wing, 750 N uniform, 30 patches: largest error "
+        f"FE wing, {FE_WING_LOAD_N:.0f} N uniform, {default_aircraft().wing.n_elements} patches: "
+        "largest error "
         + ", ".join(
             f"{wing['method_labels'][key]} {100 * value:.3g} %" for key, value in errors.items()
         )

@@ -4,7 +4,7 @@
   Euler-Bernoulli cases: a cantilever under a tip load and under a uniform load, and the
   Table 9 clamped-clamped steel beam under a mid-span load.
 - **Harmonic response** (thesis Figs. 38-39, Eq. 4.9): a cantilever driven by 1 N at its
-  third node from 0 to 800 Hz, its admittance rebuilt from 25 patches, and the deflection
+  third node from 1 to 800 Hz, its admittance rebuilt from 25 patches, and the deflection
   shape at 298 Hz. The thesis's beam (Table 8) is missing from its text; the stand-in is the
   Table 9 steel section (0.115 m square, 200 GPa, 7850 kg/m^3) as a 2.5 m cantilever, with
   four modes below 800 Hz and 298 Hz between the third and fourth. The truth is Eq. 4.9 over
@@ -35,9 +35,23 @@ from fusevib.sensing.reconstruction import Boundary, Method, ThesisCorrection, r
 #: Thesis Table 9: the steel beam.
 STEEL_L_M, STEEL_SIDE_M, STEEL_E_PA, STEEL_RHO = 2.5, 0.115, 2e11, 7850.0
 PATCH_COUNTS = (5, 10, 15, 20, 25, 30, 40, 60)
+#: Most modes of the modal method's basis (the convergence study and the harmonic cantilever).
 MODAL_MODES = 10
 WING_LOAD_N = 750.0
 WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
+#: Harmonic cantilever: patches along it, beam elements per patch, the patch boundary the unit
+#: force acts at (counted from the root), the band (Hz) and the frequency of the shape (Hz).
+HARMONIC_PATCHES, ELEMENTS_PER_PATCH, FORCE_BOUNDARY = 25, 4, 3
+HARMONIC_BAND_HZ = (1.0, 800.0)
+SHAPE_HZ = 298.0
+#: FE modes of the modal method's basis on the FE wing.
+FE_WING_MODES = 20
+#: The step through the measurement chain: tip load (N), when it is applied (s), the charge
+#: amplifier's time constant (s).
+STEP_LOAD_N, STEP_ON_S, STEP_TAU_S = 50.0, 0.5, 1.0
+#: Largest difference between the rebuilt tip deflection behind the amplifier and the ideal one
+#: times exp(-t / tau), relative to the ideal, that the caption calls an exponential decay (1).
+DECAY_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -125,7 +139,7 @@ def harmonic_cantilever(
 
     side, L = STEEL_SIDE_M, STEEL_L_M
     section = SectionProperties.solid(side, side, STEEL_E_PA, 0.3, STEEL_RHO)
-    n_patches, per_patch = 25, 4
+    n_patches, per_patch = HARMONIC_PATCHES, ELEMENTS_PER_PATCH
     mesh = beam_mesh([0, 0, 0], [L, 0, 0], n_patches * per_patch, section, flap_axis=[0, 0, 1])
     # Keep w (uz) and its slope (ry about y: w' = -ry for a beam along +x) of the free nodes.
     n_nodes = mesh.coordinates.shape[0]
@@ -139,8 +153,8 @@ def harmonic_cantilever(
     eta = 0.04
     # The force node: the third patch boundary outboard of the root (x = 3 L / 25); free DOF
     # rows are (uz, ry) of nodes 1, 2, ...
-    force_row = 2 * (3 * per_patch - 1)
-    frequencies = np.linspace(1.0, 800.0, 160 if quick else 800)
+    force_row = 2 * (FORCE_BOUNDARY * per_patch - 1)
+    frequencies = np.linspace(*HARMONIC_BAND_HZ, 160 if quick else 800)
     boundary_nodes = np.arange(0, n_nodes, per_patch)
     layout = PatchLayout.uniform(0.0, L, n_patches, h_b=side)
 
@@ -159,7 +173,10 @@ def harmonic_cantilever(
     shapes_w = np.zeros((n_nodes, modes.shape[1]))
     shapes_s = np.zeros((n_nodes, modes.shape[1]))
     shapes_w[1:], shapes_s[1:] = modes[0::2], -modes[1::2]
-    basis = ModeBasis(deflection=shapes_w[boundary_nodes, :10], slope=shapes_s[boundary_nodes, :10])
+    basis = ModeBasis(
+        deflection=shapes_w[boundary_nodes, :MODAL_MODES],
+        slope=shapes_s[boundary_nodes, :MODAL_MODES],
+    )
 
     def rebuilt(slope: np.ndarray, method: Method) -> np.ndarray:
         parts = [
@@ -181,16 +198,18 @@ def harmonic_cantilever(
         frequencies,
         [
             ("Eq. 4.9, tip (m/N)", w[:, tip], "-"),
-            ("rebuilt from 25 patches (fusevib)", ours[:, tip], "--"),
+            (f"rebuilt from {n_patches} patches (fusevib)", ours[:, tip], "--"),
         ],
-        title="Cantilever admittance at the tip, 1 N at node 3 (thesis Fig. 39)",
+        title=f"Cantilever admittance at the tip, 1 N at node {FORCE_BOUNDARY} (thesis Fig. 39)",
         unit="m/N",
     )
     result.add_figure(
         figures_dir,
         "ch4_harmonic_admittance.png",
-        "Tip admittance of the stand-in steel cantilever, 0-800 Hz: modal superposition "
-        "(Eq. 4.9) and the deflection rebuilt from 25 patch voltages (thesis Fig. 39).",
+        "Tip admittance of the stand-in steel cantilever, {:g}-{:g} Hz: modal superposition "
+        "(Eq. 4.9) and the deflection rebuilt from {} patch voltages (thesis Fig. 39).".format(
+            *HARMONIC_BAND_HZ, n_patches
+        ),
         fig,
     )
     write_columns_csv(
@@ -200,7 +219,7 @@ def harmonic_cantilever(
             [frequencies, np.abs(w[:, tip]), np.abs(ours[:, tip]), np.abs(thesis[:, tip])]
         ),
     )
-    w298, slope298 = response(np.array([298.0]))
+    w298, slope298 = response(np.array([SHAPE_HZ]))
     ours298, thesis298 = rebuilt(slope298, Method.CURVATURE)[0], rebuilt(slope298, Method.THESIS)[0]
     modal298 = rebuilt(slope298, Method.MODAL)[0]
     # At one frequency the response is in phase to within the damping: draw its real part.
@@ -209,17 +228,23 @@ def harmonic_cantilever(
         x,
         [
             ("Eq. 4.8 (m/N)", w298[0].real, "-"),
-            ("rebuilt from 25 patches, curvature", ours298.real, "--"),
-            ("rebuilt from 25 patches, modal (10 beam modes)", modal298.real, ":"),
+            (f"rebuilt from {n_patches} patches, curvature", ours298.real, "--"),
+            (
+                f"rebuilt from {n_patches} patches, modal ({MODAL_MODES} beam modes)",
+                modal298.real,
+                ":",
+            ),
         ],
-        title="Cantilever deflection at 298 Hz, 1 N at node 3 (thesis Fig. 38)",
+        title=f"Cantilever deflection at {SHAPE_HZ:g} Hz, 1 N at node {FORCE_BOUNDARY} "
+        "(thesis Fig. 38)",
         ylabel="w (m/N), real part",
         xlabel="x along the beam (m)",
     )
     result.add_figure(
         figures_dir,
         "ch4_harmonic_298hz.png",
-        "Deflection shape at 298 Hz and the shape rebuilt from 25 patches (thesis Fig. 38).",
+        f"Deflection shape at {SHAPE_HZ:g} Hz and the shape rebuilt from {n_patches} patches "
+        "(thesis Fig. 38).",
         fig,
     )
     write_columns_csv(
@@ -230,7 +255,7 @@ def harmonic_cantilever(
     natural = omega / (2 * np.pi)
     peak = float(np.max(np.abs(w[:, tip])))
     return {
-        "natural_frequencies_below_800_hz": natural[natural < 800.0].tolist(),
+        "natural_frequencies_below_800_hz": natural[natural < HARMONIC_BAND_HZ[1]].tolist(),
         # Tip admittance error over the band, relative to the peak tip admittance.
         "admittance_max_error_relative": float(np.max(np.abs(ours[:, tip] - w[:, tip])) / peak),
         "thesis_method_admittance_max_error_relative": float(
@@ -248,7 +273,8 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
 
     from fusevib.analysis.aircraft_response import static_response
     from fusevib.analysis.modal import modal_analysis
-    from fusevib.structure.aircraft import SupportKind, default_aircraft
+    from fusevib.io.aircraft_file import default_aircraft
+    from fusevib.structure.aircraft import SupportKind
     from fusevib.structure.fe.aircraft_model import build_aircraft, uniform_wing_load
     from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 
@@ -265,11 +291,11 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     displacement = static_response(aircraft, uniform_wing_load(aircraft, "R", WING_LOAD_N))
     w = wing_field(aircraft, WingSide.RIGHT, x, WingQuantity.DEFLECTION) @ displacement
     voltages = (wing_patch_voltages(aircraft, WingSide.RIGHT, layout) @ displacement)[None, :]
-    modes = modal_analysis(model, n_modes=20)
+    modes = modal_analysis(model, n_modes=FE_WING_MODES)
     basis = ModeBasis.from_aircraft(aircraft, modes.mode_shapes, WingSide.RIGHT, layout)
     labels = {
         "curvature": "fusevib curvature",
-        "modal": "fusevib modal (20 FE modes)",
+        "modal": f"fusevib modal ({FE_WING_MODES} FE modes)",
         "thesis": "thesis Eqs. 4.6-4.7",
         "thesis_corrected": "thesis + correction factor",
     }
@@ -285,7 +311,7 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     fig = plots.time_comparison(
         x,
         [("FE wing (m)", w, "-")] + [(labels[key], curve, "--") for key, curve in curves.items()],
-        title=f"FE wing, fuselage fixed, {WING_LOAD_N:.0f} N uniform, 30 patches",
+        title=f"FE wing, fuselage fixed, {WING_LOAD_N:.0f} N uniform, {n} patches",
         ylabel="w / max(w) of the FE wing",
         scale=1.0 / scale,
         xlabel="y from the wing root (m)",
@@ -293,8 +319,8 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     result.add_figure(
         figures_dir,
         "ch4_fe_wing_750n.png",
-        "The FE wing under 750 N spread over its span: the FE deflection and the deflections "
-        "rebuilt from 30 patches by each method (thesis Figs. 45 and 47; the thesis's "
+        f"The FE wing under {WING_LOAD_N:.0f} N spread over its span: the FE deflection and the "
+        f"deflections rebuilt from {n} patches by each method (thesis Figs. 45 and 47; the thesis's "
         "correction factor as transcribed from its Appendix B).",
         fig,
     )
@@ -310,19 +336,44 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     }
 
 
+def decay_caption(n_patches: int, decay_error: float) -> str:
+    """Caption of the step through the chain: an exponential decay to :data:`DECAY_TOLERANCE`."""
+    decay = (
+        "which decays as exp(-t / tau)"
+        if decay_error <= DECAY_TOLERANCE
+        else f"which departs from exp(-t / tau) by up to {100 * decay_error:.2g} % of the held value"
+    )
+    return (
+        f"Tip deflection rebuilt from {n_patches} patches after a {STEP_LOAD_N:g} N tip load "
+        f"applied at {STEP_ON_S:g} s and held: with ideal voltages, and through a charge "
+        f"amplifier (first-order high-pass, tau = {STEP_TAU_S:g} s), {decay}."
+    )
+
+
 def step_through_the_chain(figures_dir: Path, result: ChapterResult) -> dict[str, float]:
-    """A tip load applied at t = 0.5 s and held: ideal patch voltage vs the charge amplifier's."""
-    L, EI, P, n = 1.651, 960.0, 50.0, 30
+    """A tip load applied at ``STEP_ON_S`` and held: ideal patch voltage vs the amplifier's."""
+    L, EI, P, n = 1.651, 960.0, STEP_LOAD_N, 30
     layout = PatchLayout.uniform(0.0, L, n, h_b=WING_SKIN_M)
     x = layout.boundaries
-    dt, tau = 1e-3, 1.0
+    dt, tau, t_on = 1e-3, STEP_TAU_S, STEP_ON_S
     t = np.arange(0.0, 5.0, dt)
-    on = (t >= 0.5).astype(float)
+    on = (t >= t_on).astype(float)
     slope = P * x * (2 * L - x) / (2 * EI)
     ideal = on[:, None] * patch_voltages(slope[None, :], layout)
     measured = MeasurementChain(time_constant_s=tau).apply(ideal, dt)
     tip_ideal = reconstruct(ideal, layout).deflection[:, -1]
     tip_measured = reconstruct(measured, layout).deflection[:, -1]
+    after = t >= t_on
+    expected = tip_ideal[after] * np.exp(-(t[after] - t_on) / tau)
+    metrics = {
+        "time_constant_s": tau,
+        "decay_max_error_relative": float(
+            np.max(np.abs(tip_measured[after] - expected)) / np.max(np.abs(tip_ideal))
+        ),
+        "measured_after_4_tau_relative": float(
+            tip_measured[np.searchsorted(t, t_on + 4.0 * tau)] / tip_ideal[-1]
+        ),
+    }
     fig = plots.time_comparison(
         t,
         [
@@ -335,9 +386,7 @@ def step_through_the_chain(figures_dir: Path, result: ChapterResult) -> dict[str
     result.add_figure(
         figures_dir,
         "ch4_step_high_pass.png",
-        "Tip deflection rebuilt from 30 patches after a 50 N tip load applied at 0.5 s and "
-        "held: with ideal voltages, and through a charge amplifier (first-order high-pass, "
-        "tau = 1 s), which decays as exp(-t / tau).",
+        decay_caption(n, metrics["decay_max_error_relative"]),
         fig,
     )
     write_columns_csv(
@@ -345,14 +394,4 @@ def step_through_the_chain(figures_dir: Path, result: ChapterResult) -> dict[str
         ["time_s", "tip_ideal_m", "tip_measured_m"],
         np.column_stack([t, tip_ideal, tip_measured]),
     )
-    after = t >= 0.5
-    expected = tip_ideal[after] * np.exp(-(t[after] - 0.5) / tau)
-    return {
-        "time_constant_s": tau,
-        "decay_max_error_relative": float(
-            np.max(np.abs(tip_measured[after] - expected)) / np.max(np.abs(tip_ideal))
-        ),
-        "measured_after_4_tau_relative": float(
-            tip_measured[np.searchsorted(t, 0.5 + 4.0 * tau)] / tip_ideal[-1]
-        ),
-    }
+    return metrics
