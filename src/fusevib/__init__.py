@@ -1,17 +1,175 @@
 """fusevib: predict a small aircraft's fuselage vibration from strain sensors on its wings.
 
+``import fusevib as fv`` gives every name a user scripts with (``docs/api.md`` lists them):
+
+>>> import fusevib as fv                                                     # doctest: +SKIP
+>>> flight = fv.Flight(fv.default_aircraft())                                # doctest: +SKIP
+>>> record = flight.fly(fv.Turbulence(), duration_s=60.0, dt=0.005, seed=1)  # doctest: +SKIP
+>>> predictor = fv.FuselagePredictor().fit(record.sensors, record.fuselage)  # doctest: +SKIP
+
 The package is organised by stage, and data flows one way:
-structure -> loads -> analysis (responses) -> sensing -> identification -> prediction -> report.
+structure -> loads -> analysis (responses) -> sensing -> identification -> prediction ->
+report; :class:`Flight` is the scenario that joins the first four. The names load their
+modules on first use, so that ``import fusevib`` (and the command line) start fast and the
+plotting, command-line and python-control libraries are imported only when used.
 
 All quantities are SI (m, kg, s, N, rad) unless a name says otherwise (``_hz``, ``_deg``).
 Arrays of signals are ``(n_samples, n_channels)``, time first.
 """
 
+from __future__ import annotations
+
+import importlib
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING, Any
 
 try:
     __version__ = version("fusevib")
 except PackageNotFoundError:  # pragma: no cover - running from a source tree without install
     __version__ = "0.0.0"
 
-__all__ = ["__version__"]
+if TYPE_CHECKING:
+    from fusevib.analysis.aircraft_response import (
+        AircraftLoadCase,
+        aircraft_state_space,
+        static_response,
+    )
+    from fusevib.analysis.frequency import (
+        FrequencyResponse,
+        FrfQuantity,
+        frf_full,
+        frf_modal,
+        frf_state_space,
+    )
+    from fusevib.analysis.modal import ModalResult, modal_analysis
+    from fusevib.analysis.state_space import ResponseQuantity, structural_state_space
+    from fusevib.analysis.transient import Hold, SimulationResult, discretize, simulate
+    from fusevib.core.base import clone
+    from fusevib.core.exceptions import (
+        DimensionError,
+        FusevibError,
+        ModelError,
+        NotFittedError,
+        ValidationError,
+    )
+    from fusevib.core.fuselage import FUSELAGE_DOFS, FuselageDOF
+    from fusevib.core.signals import TimeSignals
+    from fusevib.core.statespace import StateSpaceModel
+    from fusevib.core.structural import StructuralModel
+    from fusevib.identification.conversion import modal_parameters, to_continuous
+    from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
+    from fusevib.identification.frequency import identify_frf
+    from fusevib.identification.metrics import compare, fit_percent
+    from fusevib.identification.pem import Criterion, refine
+    from fusevib.identification.subspace import StabilityWarning, SubspaceMethod
+    from fusevib.io.aircraft_file import default_aircraft, read_aircraft
+    from fusevib.io.data import read_signals
+    from fusevib.io.layout_file import read_layout
+    from fusevib.io.models import StoredModel, read_model, write_model
+    from fusevib.io.tables import write_signals_csv
+    from fusevib.loads.disturbance import DiscreteGust, Turbulence
+    from fusevib.loads.gusts import GustDirection
+    from fusevib.loads.turbulence import Severity, SpectrumModel
+    from fusevib.prediction.predictor import FuselagePredictor
+    from fusevib.presets import get_preset, thesis_3dof
+    from fusevib.scenario.flight import Flight
+    from fusevib.scenario.record import FlightRecord, read_flight
+    from fusevib.sensing.electronics import MeasurementChain
+    from fusevib.sensing.piezo import PatchLayout
+    from fusevib.sensing.reconstruction import Boundary, reconstruct
+    from fusevib.structure.aircraft import AircraftConfig
+    from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft
+    from fusevib.structure.lumped import lumped_model
+
+#: Where each public name lives (module under ``fusevib``), in the order of ``docs/api.md``.
+_HOMES: dict[str, str] = {
+    # the scenario
+    "Flight": "scenario.flight",
+    "FlightRecord": "scenario.record",
+    "read_flight": "scenario.record",
+    # the aircraft
+    "AircraftConfig": "structure.aircraft",
+    "default_aircraft": "io.aircraft_file",
+    "read_aircraft": "io.aircraft_file",
+    "build_aircraft": "structure.fe.aircraft_model",
+    "AircraftModel": "structure.fe.aircraft_model",
+    "FuselageDOF": "core.fuselage",
+    "FUSELAGE_DOFS": "core.fuselage",
+    "lumped_model": "structure.lumped",
+    "thesis_3dof": "presets",
+    "get_preset": "presets",
+    # loads
+    "Turbulence": "loads.disturbance",
+    "DiscreteGust": "loads.disturbance",
+    "Severity": "loads.turbulence",
+    "SpectrumModel": "loads.turbulence",
+    "GustDirection": "loads.gusts",
+    "AircraftLoadCase": "analysis.aircraft_response",
+    # responses
+    "modal_analysis": "analysis.modal",
+    "ModalResult": "analysis.modal",
+    "structural_state_space": "analysis.state_space",
+    "aircraft_state_space": "analysis.aircraft_response",
+    "static_response": "analysis.aircraft_response",
+    "ResponseQuantity": "analysis.state_space",
+    "simulate": "analysis.transient",
+    "SimulationResult": "analysis.transient",
+    "discretize": "analysis.transient",
+    "Hold": "analysis.transient",
+    "frf_state_space": "analysis.frequency",
+    "frf_modal": "analysis.frequency",
+    "frf_full": "analysis.frequency",
+    "FrequencyResponse": "analysis.frequency",
+    "FrfQuantity": "analysis.frequency",
+    # sensing
+    "PatchLayout": "sensing.piezo",
+    "read_layout": "io.layout_file",
+    "MeasurementChain": "sensing.electronics",
+    "reconstruct": "sensing.reconstruction",
+    "Boundary": "sensing.reconstruction",
+    # identification
+    "SubspaceID": "identification.estimator",
+    "SubspaceMethod": "identification.subspace",
+    "OrderCriterion": "identification.estimator",
+    "refine": "identification.pem",
+    "Criterion": "identification.pem",
+    "identify_frf": "identification.frequency",
+    "compare": "identification.metrics",
+    "fit_percent": "identification.metrics",
+    "modal_parameters": "identification.conversion",
+    "to_continuous": "identification.conversion",
+    # prediction
+    "FuselagePredictor": "prediction.predictor",
+    "clone": "core.base",
+    # data and files
+    "TimeSignals": "core.signals",
+    "StateSpaceModel": "core.statespace",
+    "StructuralModel": "core.structural",
+    "read_signals": "io.data",
+    "write_signals_csv": "io.tables",
+    "read_model": "io.models",
+    "write_model": "io.models",
+    "StoredModel": "io.models",
+    # errors and warnings
+    "FusevibError": "core.exceptions",
+    "ValidationError": "core.exceptions",
+    "DimensionError": "core.exceptions",
+    "ModelError": "core.exceptions",
+    "NotFittedError": "core.exceptions",
+    "StabilityWarning": "identification.subspace",
+    "OrderLimitWarning": "identification.estimator",
+}
+
+__all__ = ["__version__", *_HOMES]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOMES:
+        raise AttributeError(f"module 'fusevib' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"fusevib.{_HOMES[name]}"), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
