@@ -165,9 +165,10 @@ class StateSpaceModel:
     def to_control(self) -> Any:
         """Convert to a python-control ``StateSpace`` (the innovation gain ``K`` is not carried).
 
-        The sample time becomes python-control's ``dt`` (0 for continuous time).
+        The sample time becomes python-control's ``dt`` (0 for continuous time). Needs the
+        optional python-control (``pip install "fusevib[control]"``).
         """
-        import control
+        control = _python_control("to_control")
 
         return control.ss(
             self.A,
@@ -185,9 +186,9 @@ class StateSpaceModel:
         """Build from a python-control ``StateSpace`` (``K`` is ``None``).
 
         python-control's ``dt=True`` (discrete with unspecified sample time) is rejected:
-        fusevib needs the sample time in seconds.
+        fusevib needs the sample time in seconds. Needs the optional python-control.
         """
-        import control
+        control = _python_control("from_control")
 
         if not isinstance(system, control.StateSpace):
             raise ValidationError(
@@ -242,3 +243,15 @@ def _units(value: Any, count: int, name: str) -> tuple[str, ...]:
     if not all(isinstance(u, str) for u in units):
         raise ValidationError(f"{name}: expected strings")
     return units
+
+
+def _python_control(method: str) -> Any:
+    """The python-control module, or an ImportError that says how to install it."""
+    try:
+        import control
+    except ImportError:
+        raise ImportError(
+            f"StateSpaceModel.{method} needs python-control, an optional dependency: "
+            'pip install "fusevib[control]"'
+        ) from None
+    return control
