@@ -30,6 +30,8 @@ from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal
 
 #: ISA sea-level air density (kg/m^3).
 SEA_LEVEL_DENSITY = 1.225
+#: The turbulence components that make the spanwise vertical gust ``w + p y``: two shapes.
+SPANWISE_GUST_CHANNELS = ("w", "p")
 
 
 @dataclass(frozen=True)
@@ -89,8 +91,7 @@ def spanwise_vertical_gust(turbulence: TimeSignals, span_positions_m: ArrayInput
     ndarray, shape (n_samples, n_stations)
     """
     y = np.array(as_vector(span_positions_m, "span_positions"), dtype=float)
-    w = turbulence.channel("w")
-    p = turbulence.channel("p")
+    w, p = (turbulence.channel(name) for name in SPANWISE_GUST_CHANNELS)
     field: FloatArray = w[:, None] + p[:, None] * y[None, :]
     return field
 

@@ -36,10 +36,12 @@ from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, 
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.subspace import StabilityWarning
 from fusevib.io.tables import write_columns_csv
+from fusevib.loads.aero import SPANWISE_GUST_CHANNELS
 from fusevib.loads.disturbance import Turbulence
 from fusevib.loads.gusts import one_minus_cosine_gust
 from fusevib.loads.turbulence import Severity
 from fusevib.prediction import FuselagePredictor
+from fusevib.report import chapter5_notes as notes
 from fusevib.report import plots
 from fusevib.report.chapter5_static import run_static_cases
 from fusevib.report.chapter_result import ChapterResult
@@ -52,6 +54,8 @@ AIRSPEED_M_S, ALTITUDE_M, DT_S = 25.0, 100.0, 0.005
 #: The charge amplifier's high-pass time constant (s) and the sensor noise (dB below the
 #: voltages' standard deviation).
 TAU_S, NOISE_SNR_DB = 10.0, 40.0
+#: The faster high-pass of the design variant (s).
+FAST_TAU_S = 2.0
 #: The fuselage DOFs vertical gusts move on the mirror-symmetric aircraft, and the others.
 EXCITED = ("z", "rx", "ry")
 NOT_EXCITED = ("x", "y", "rz")
@@ -236,55 +240,22 @@ def run_chapter5(
             ],
         )
     )
-    turbulence_fits = [v for v in validation if v["kind"] == "turbulence"]
-    worst = min(
-        value for v in turbulence_fits for value in v["fit_percent"].values() if value is not None
-    )
+    largest_heave = float(max(np.max(np.abs(r.fuselage.channel("z"))) for _, r in records.values()))
+    moderate = next((v for v in comparison if v["case"] == "moderate turbulence"), None)
     result.notes = [
-        f"Fit on turbulence it was not fitted on is at least {worst:.1f} % on every DOF the gusts move "
-        "(heave, roll, pitch). Fore-aft, side and yaw motion is zero under vertical gusts on the "
-        f"symmetric aircraft (largest value {untouched:.1e}); no fit is claimed for them.",
-        "The thesis's point loads (step and 10 Hz sine at five nodes per wing) are predicted "
-        "poorly: "
-        + "; ".join(
-            f"{v['case']}: "
-            + ", ".join(f"{k} {x:.0f} %" for k, x in v["fit_percent"].items() if x is not None)
-            for v in validation
-            if v["kind"] in ("step", "sine")
-        )
-        + ". Two physical reasons: PVDF behind a high-pass amplifier cannot hold a static "
-        "strain, so a step's static part is invisible to the patches while the fuselage keeps "
-        "its offset; and turbulence loads the wing only as w + p y (two spatial shapes), so a "
-        "predictor fitted on turbulence has not seen loads concentrated at points.",
-        *_variant_notes(
+        notes.turbulence_note(validation, untouched, largest_heave),
+        notes.point_load_note(validation, len(points), len(SPANWISE_GUST_CHANNELS)),
+        *notes.variant_notes(
             variants,
             predictor.order_,
-            next(
-                (v["voltages"] for v in comparison if v["case"] == "moderate turbulence"),
-                None,
-            ),
+            None if moderate is None else moderate["voltages"],
+            tau_s=TAU_S,
+            fast_tau_s=FAST_TAU_S,
+            point_load_fits={v["case"]: v["fit_percent"] for v in validation},
         ),
-        _input_note(comparison),
-        "Lead time (predicting t + lead, to cover an actuator's latency), fit on moderate "
-        "turbulence: "
-        + ", ".join(
-            f"{1e3 * row['lead_s']:.0f} ms: "
-            + "/".join(f"{row['fit_percent'][d]:.1f}" for d in EXCITED)
-            + " %"
-            for row in lead_cost
-        )
-        + " (z/rx/ry; each lead has its own identified model and order). The fuselage "
-        "responds to the wing strain through its own dynamics, so a short lead costs little; "
-        "the cost grows with the lead as the turbulence's future becomes unknowable.",
-        "Static Chapter 5 cases (thesis Figs. 49-52): the deflection rebuilt from 30 patches per "
-        "wing is within "
-        + ", ".join(
-            f"{case['title']}: "
-            f"{100 * max(case[w]['max_error_relative'] for w in ('right', 'left')):.3f} %"
-            for case in static.values()
-        )
-        + " of the FE deflection (root frame on the elastic supports, where the patches cannot "
-        "see the fuselage's heave and roll).",
+        notes.input_note(comparison),
+        notes.lead_note(lead_cost, EXCITED),
+        notes.static_note(static, layout.n_patches),
     ]
     return result
 
@@ -331,25 +302,6 @@ def _turbulence_figure(
         np.column_stack(
             [t] + [c for k in range(3) for c in (truth[window, k], predicted[window, k])]
         ),
-    )
-
-
-def _input_note(comparison: list[dict[str, Any]]) -> str:
-    """The recommendation on the predictor's inputs, with the numbers behind it."""
-    differences = [
-        row["rebuilt_deflections"][dof] - value
-        for row in comparison
-        for dof, value in row["voltages"].items()
-    ]
-    return (
-        "Inputs: the rebuilt deflections are a fixed linear map of the voltages (running sums "
-        "along each wing), so they carry the same information. Identified from them, the "
-        "predictor's fits differ from the voltage-fed predictor's by "
-        f"{min(differences):+.2f} to {max(differences):+.2f} percentage points over the "
-        "validation records and DOF (table above): no consistent gain. Recommended: the "
-        "voltages. They need no reconstruction on board and no boundary assumption, and each "
-        "channel keeps its own noise, where the running sums correlate it along the span; "
-        "rebuilt deflections are for people to look at."
     )
 
 
@@ -404,7 +356,7 @@ def _variants(
             if not name.startswith("training")
         },
     }
-    slow = 2.0
+    slow = FAST_TAU_S
     noise_seeds = (int(train.attributes["noise_seed"]), int(check.attributes["noise_seed"]))
     fast_train, fast_check = (
         replace(_chain(slow), seed=seed).apply(record.open_circuit.values, DT_S)
@@ -416,46 +368,3 @@ def _variants(
         "moderate_turbulence_fit_percent": _fits(fast, fast_check, check_f),
     }
     return out
-
-
-def _variant_notes(
-    variants: dict[str, Any], order: int, base: dict[str, float] | None = None
-) -> list[str]:
-    """Notes on the design alternatives, from their computed numbers (none in --quick).
-
-    ``base`` is the chosen predictor's fit on moderate turbulence, for comparison.
-    """
-    if not variants:
-        return [
-            f"The predictor's order ({order}) is chosen by held-out simulation fit. The full run "
-            "(without --quick) also fits the singular-value order, a predictor trained with "
-            "point forces, and a faster high-pass, and reports them here."
-        ]
-
-    def fits(values: dict[str, float]) -> str:
-        return ", ".join(f"{k} {v:.1f} %" for k, v in values.items())
-
-    sv, mixed, fast = (
-        variants["singular_value_order"],
-        variants["trained_with_point_forces"],
-        variants["high_pass_tau_2_s"],
-    )
-    reference = f" (order {order}: {fits(base)})" if base else ""
-    change = (
-        max(abs(fast["moderate_turbulence_fit_percent"][k] - v) for k, v in base.items())
-        if base
-        else float("nan")
-    )
-    return [
-        f"The predictor's order ({order}) is chosen by held-out simulation fit. The "
-        f"singular-value criterion picks order {sv['order']}, which on moderate turbulence "
-        f"validates at {fits(sv['moderate_turbulence_fit_percent'])}{reference}.",
-        "Trained on turbulence plus random forces at the ten load points (order "
-        f"{mixed['order']}), the predictor validates at: "
-        + "; ".join(f"{case}: {fits(values)}" for case, values in mixed["fit_percent"].items())
-        + ". Seeing point loads in training helps the sine and costs some turbulence accuracy; "
-        "a step's static part stays invisible behind the high-pass.",
-        f"A faster high-pass (tau = 2 s instead of {TAU_S:g} s) changes the moderate-turbulence "
-        f"fits by at most {change:.1f} percentage points ({fits(fast['moderate_turbulence_fit_percent'])}): "
-        "a linear high-pass on the inputs is dynamics the identified model can absorb.",
-    ]
