@@ -161,7 +161,8 @@ def test_the_readers_of_the_cli_read_a_flight_file(tmp_path, held_gust: FlightRe
     ("call", "message"),
     [
         (lambda f: f.fly(Turbulence(), dt=DT_S), "duration_s, dt: expected both"),
-        (lambda f: f.fly(Turbulence(), duration_s=1e6, dt=1e-4), "is more than 20000000"),
+        (lambda f: f.fly(Turbulence(), duration_s=1e6, dt=1e-4), "10000000001 samples of"),
+        (lambda f: f.fly(Turbulence(), duration_s=1e-3, dt=DT_S), "dt: expected at most"),
         (
             lambda f: f.fly("moderate", duration_s=1.0, dt=DT_S),
             "disturbance: expected a Turbulence",
@@ -188,3 +189,14 @@ def test_a_fixed_fuselage_cannot_fly(aircraft) -> None:
         Flight(aircraft, airspeed_m_s=0.0)
     with pytest.raises(ValidationError, match="aircraft: expected an AircraftConfig"):
         Flight("aircraft.toml")
+
+
+def test_the_memory_budget_is_checked_before_flying(ideal: Flight, monkeypatch) -> None:
+    """Per sample: 20 loads, 6 gust values, 60 states, 26 outputs, 2 x 20 voltages, twice."""
+    per_sample = 2 * 8 * (20 + 6 + 60 + 26 + 40)
+    n_samples = 1001
+    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", str(per_sample * n_samples - 1))
+    with pytest.raises(ValidationError, match="1001 samples of 152 channels and states need"):
+        ideal.fly(Turbulence(), duration_s=5.0, dt=DT_S)
+    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", str(per_sample * n_samples))
+    assert ideal.fly(Turbulence(), duration_s=5.0, dt=DT_S).n_samples == n_samples

@@ -33,6 +33,7 @@ from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize, simulate
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_FE_LABELS, FUSELAGE_UNITS
+from fusevib.core.memory import check_memory
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import as_scalar
@@ -56,8 +57,9 @@ from fusevib.structure.fe.wing_fields import WingSide
 DEFAULT_CHAIN = MeasurementChain(time_constant_s=10.0, snr_db=40.0)
 #: Word mixed into a flight's seed to derive its sensor-noise seed (an independent stream).
 NOISE_STREAM = 0x5E5
-#: Largest number of samples one flight simulates (the sample-count check before allocation).
-MAX_SAMPLES = 20_000_000
+#: Arrays of one flight per sample and per channel or state, counting the copies between the
+#: stages (loads, simulated outputs, states, recorded and open-circuit voltages, the record).
+COPIES_PER_VALUE = 2
 
 Disturbance = Turbulence | DiscreteGust | TimeSignals
 
@@ -232,6 +234,22 @@ class Flight:
         return self._discrete[step]
 
     # ------------------------------------------------------------ flying
+    def _check_memory(self, n_samples: int) -> None:
+        """Refuse a flight whose arrays would not fit the memory budget, before allocating."""
+        plant = self._plant
+        system = plant.system
+        per_sample = (
+            len(plant.load_names)  # nodal loads
+            + 6  # gust velocities
+            + system.n_states
+            + system.n_outputs  # fuselage and open-circuit voltages
+            + 2 * len(self.sensor_names)  # recorded voltages, and the chain's work array
+        )
+        check_memory(
+            8.0 * COPIES_PER_VALUE * per_sample * n_samples,
+            f"{n_samples} samples of {per_sample} channels and states",
+        )
+
     def loads(
         self,
         disturbance: Disturbance,
@@ -265,7 +283,7 @@ class Flight:
                     f"duration_s, dt: expected both (s) to fly through a "
                     f"{type(disturbance).__name__}, got {duration_s!r} and {dt!r}"
                 )
-            _check_samples(duration_s, dt)
+            self._check_memory(_samples(duration_s, dt))
             if isinstance(disturbance, Turbulence):
                 gust = disturbance.sample(
                     altitude_m=self.altitude_m,
@@ -287,6 +305,7 @@ class Flight:
                 raise ValidationError(
                     "duration_s, dt: a TimeSignals disturbance brings its own time; leave them out"
                 )
+            self._check_memory(disturbance.n_samples)
             if "w" not in disturbance.names:
                 return _forces(disturbance, plant.load_names), None
             gust = disturbance
@@ -372,16 +391,13 @@ class Flight:
         )
 
 
-def _check_samples(duration_s: float, dt: float) -> None:
-    """Refuse a record too long to simulate before anything is allocated."""
+def _samples(duration_s: float, dt: float) -> int:
+    """``floor(duration_s / dt) + 1`` samples, both checked (s)."""
     T = as_scalar(duration_s, "duration_s", positive=True, unit="s")
     step = as_scalar(dt, "dt", positive=True, unit="s")
-    n_samples = math.floor(T / step + 1e-9) + 1
-    if n_samples > MAX_SAMPLES:
-        raise ValidationError(
-            f"dt: {n_samples} samples ({T} s every {step} s) is more than {MAX_SAMPLES}; "
-            "choose a larger dt or a shorter duration"
-        )
+    if step > T:
+        raise ValidationError(f"dt: expected at most the duration ({T} s), got {step} s")
+    return math.floor(T / step + 1e-9) + 1
 
 
 def _forces(signals: TimeSignals, load_names: tuple[str, ...]) -> TimeSignals:
