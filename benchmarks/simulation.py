@@ -36,7 +36,7 @@ from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, simulate, simulate_many
 from fusevib.core.structural import dense
-from fusevib.structure.aircraft import default_aircraft
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, vertical_force_loads
 
 N_MODES, DURATION_S, DT_S = 40, 20.0, 1e-3

@@ -24,6 +24,22 @@ def _csv(path: Path) -> tuple[list[str], np.ndarray]:
     return header, np.loadtxt(path, delimiter=",", skiprows=1)
 
 
+def test_init_aircraft_writes_a_file_that_reads_back(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from fusevib.io.aircraft_file import default_aircraft, read_aircraft
+
+    target = tmp_path / "aircraft.toml"
+    assert main(["init", "aircraft", "--out", str(target)]) == 0
+    assert read_aircraft(target) == default_aircraft()
+    text = target.read_text()
+    for line in text.splitlines():
+        if "=" in line and not line.lstrip().startswith("#"):
+            assert "#" in line, f"key without a comment: {line}"
+    assert main(["init", "aircraft", "--out", str(target)]) == 2  # never overwrites
+    assert "exists" in capsys.readouterr().err
+
+
 def test_modal_json_has_the_preset_keys_and_descriptions(
     aircraft_file: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -95,7 +111,7 @@ def test_frf_on_both_wings_matches_the_static_response(aircraft_file: Path, tmp_
     assert data.shape == (81, len(header))
     heave = data[:, header.index("F.uz/F_right_wing_mag")]
     # At 0 Hz: 1 N on one wing of a 14 kg aircraft on the foundation's heave spring.
-    from fusevib.structure.aircraft import default_aircraft
+    from fusevib.io.aircraft_file import default_aircraft
 
     config = default_aircraft()
     k_z = config.supports.face_springs(config.fuselage)["z"]

@@ -201,7 +201,7 @@ def modal(
 
 
 def _read_aircraft_model(path: Path) -> AircraftModel:
-    from fusevib.structure.aircraft import read_aircraft
+    from fusevib.io.aircraft_file import read_aircraft
     from fusevib.structure.fe.aircraft_model import build_aircraft
 
     return build_aircraft(read_aircraft(path))
@@ -965,7 +965,7 @@ def shape(
     """
     from fusevib.io import check_writable, write_columns_csv
     from fusevib.io.data import read_signals
-    from fusevib.sensing.layout_file import read_layout
+    from fusevib.io.layout_file import read_layout
     from fusevib.sensing.reconstruction import reconstruct
 
     target = None if out is None else check_writable(out, "--out")
@@ -1021,7 +1021,7 @@ def init_aircraft(
     Example: fusevib init aircraft --out aircraft.toml
     """
     from fusevib.io import atomic_write_text, check_writable
-    from fusevib.structure.aircraft import DEFAULT_TOML
+    from fusevib.io.aircraft_file import DEFAULT_TOML
 
     target = check_writable(out, "--out")
     if target.exists():

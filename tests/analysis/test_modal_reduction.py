@@ -8,7 +8,8 @@ from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.identification.simulation import simulate_model
-from fusevib.structure.aircraft import SupportKind, default_aircraft
+from fusevib.io.aircraft_file import default_aircraft
+from fusevib.structure.aircraft import SupportKind
 from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft
 
 

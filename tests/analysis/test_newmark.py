@@ -18,7 +18,7 @@ from fusevib.analysis.newmark import newmark
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.core.exceptions import ValidationError
 from fusevib.identification.simulation import simulate_model
-from fusevib.structure.aircraft import default_aircraft
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.structure.fe.aircraft_model import (
     FUSELAGE_DOFS,
     build_aircraft,
@@ -104,7 +104,7 @@ def test_rayleigh_damped_aircraft_model_matches_newmark_with_alpha_m_plus_beta_k
         aircraft_state_space,
         case_forces,
     )
-    from fusevib.structure.aircraft import DEFAULT_TOML, parse_aircraft
+    from fusevib.io.aircraft_file import DEFAULT_TOML, parse_aircraft
 
     text = DEFAULT_TOML.replace(
         "modal_ratio = 0.05 ", "rayleigh_alpha = 0.8\nrayleigh_beta = 2.0e-4\n# "

@@ -16,11 +16,12 @@ import pytest
 from fusevib.analysis.aircraft_response import static_response
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.loads.aero import SEA_LEVEL_DENSITY
 from fusevib.loads.disturbance import DiscreteGust, Turbulence
 from fusevib.scenario import Flight, FlightRecord, read_flight
 from fusevib.sensing.electronics import MeasurementChain
-from fusevib.structure.aircraft import SupportKind, default_aircraft
+from fusevib.structure.aircraft import SupportKind
 from fusevib.structure.fe.aircraft_model import vertical_force_loads
 
 DT_S = 0.005

@@ -100,8 +100,9 @@ def test_wing_patch_voltages_from_beam_and_plate_wings() -> None:
     import scipy.sparse
     import scipy.sparse.linalg
 
+    from fusevib.io.aircraft_file import default_aircraft
     from fusevib.sensing.piezo import wing_patch_voltages
-    from fusevib.structure.aircraft import SupportKind, WingStructure, default_aircraft
+    from fusevib.structure.aircraft import SupportKind, WingStructure
     from fusevib.structure.fe.aircraft_model import build_aircraft
     from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 

@@ -1,12 +1,25 @@
-"""Reading and writing data and models; every file is written atomically."""
+"""Reading and writing files: signals, models, the aircraft and the patch layout.
 
+Every file is written atomically. Read errors name the file (and, for the TOML files, the line
+and the key), never a command-line option.
+"""
+
+from fusevib.io.aircraft_file import read_aircraft
 from fusevib.io.atomic import atomic_write_bytes, atomic_write_text, check_writable
+from fusevib.io.data import read_signals
+from fusevib.io.layout_file import read_layout
+from fusevib.io.models import read_model, write_model
 from fusevib.io.tables import write_columns_csv, write_signals_csv
 
 __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
     "check_writable",
+    "read_aircraft",
+    "read_layout",
+    "read_model",
+    "read_signals",
     "write_columns_csv",
+    "write_model",
     "write_signals_csv",
 ]

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from fusevib.analysis.modal import modal_analysis
-from fusevib.structure.aircraft import PointMass, SectionProperties, SupportKind, default_aircraft
+from fusevib.io.aircraft_file import default_aircraft
+from fusevib.structure.aircraft import PointMass, SectionProperties, SupportKind
 from fusevib.structure.fe.aircraft_model import build_aircraft, describe_modes
 from fusevib.structure.fe.beams import beam_mesh
 
@@ -114,7 +115,7 @@ kind = "fixed"
 
 def _cantilever_frequencies(n_elements: int) -> tuple[np.ndarray, float]:
     """First three flap frequencies and the first torsion frequency (Hz) of the FE wings."""
-    from fusevib.structure.aircraft import parse_aircraft
+    from fusevib.io.aircraft_file import parse_aircraft
 
     aircraft = build_aircraft(parse_aircraft(FIXED_TOML.format(n=n_elements)))
     modal = modal_analysis(aircraft.structural, n_modes=16)

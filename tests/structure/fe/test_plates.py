@@ -17,14 +17,8 @@ import scipy.sparse.linalg
 
 from fusevib.analysis.modal import modal_analysis
 from fusevib.core.exceptions import ValidationError
-from fusevib.structure.aircraft import (
-    DEFAULT_TOML,
-    SolidSection,
-    SupportKind,
-    WingStructure,
-    default_aircraft,
-    parse_aircraft,
-)
+from fusevib.io.aircraft_file import DEFAULT_TOML, default_aircraft, parse_aircraft
+from fusevib.structure.aircraft import SolidSection, SupportKind, WingStructure
 from fusevib.structure.fe.aircraft_model import build_aircraft, describe_modes, rigid_body_modes
 from fusevib.structure.fe.plates import plate_mesh
 from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, surface_strain, wing_field

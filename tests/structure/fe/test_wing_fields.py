@@ -14,7 +14,8 @@ import pytest
 import scipy.sparse.linalg
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.structure.aircraft import SupportKind, default_aircraft
+from fusevib.io.aircraft_file import default_aircraft
+from fusevib.structure.aircraft import SupportKind
 from fusevib.structure.fe.aircraft_model import build_aircraft
 from fusevib.structure.fe.beams import SHEAR_FACTOR, SHEAR_NU
 from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, surface_strain, wing_field

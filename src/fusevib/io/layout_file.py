@@ -39,16 +39,27 @@ def _number(value: Any, where: str, key: str) -> float:
     return float(value)
 
 
-def read_layout(path: str | os.PathLike[str], *, name: str = "--layout") -> PatchLayout:
-    """Read a patch layout (see the module docstring)."""
+def read_layout(path: str | os.PathLike[str]) -> PatchLayout:
+    """Read a patch layout (see the module docstring).
+
+    Parameters
+    ----------
+    path : path-like
+        The TOML file; error messages name it (``layout.toml, line 9 ([[patch]] 2): ...``).
+
+    Returns
+    -------
+    PatchLayout
+        The patches, in the file's order.
+    """
     source = Path(path)
     if not source.is_file():
-        raise ValidationError(f"{name}: file {str(source)!r} does not exist")
+        raise ValidationError(f"file {str(source)!r} does not exist")
     text = source.read_text(encoding="utf-8")
     try:
         content = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ValidationError(f"{name}: {source.name}: {exc}") from None
+        raise ValidationError(f"{source.name}: {exc}") from None
     patch_lines = [
         i + 1
         for i, line in enumerate(text.splitlines())
@@ -57,9 +68,9 @@ def read_layout(path: str | os.PathLike[str], *, name: str = "--layout") -> Patc
 
     def where(index: int | None = None) -> str:
         if index is None:
-            return f"{name}: {source.name}"
+            return source.name
         line = patch_lines[index] if index < len(patch_lines) else "?"
-        return f"{name}: {source.name}, line {line} ([[patch]] {index + 1})"
+        return f"{source.name}, line {line} ([[patch]] {index + 1})"
 
     unknown = sorted(set(content) - {*SHARED_KEYS, "patch"})
     if unknown:
@@ -73,7 +84,7 @@ def read_layout(path: str | os.PathLike[str], *, name: str = "--layout") -> Patc
         )
         allowed = ", ".join((*SHARED_KEYS, "[[patch]]"))
         raise ValidationError(
-            f"{name}: {source.name}, line {line}: unknown key {unknown[0]!r}; expected {allowed}"
+            f"{source.name}, line {line}: unknown key {unknown[0]!r}; expected {allowed}"
         )
     shared = {key: _number(content[key], where(), key) for key in SHARED_KEYS if key in content}
     patches = content.get("patch")

@@ -1,0 +1,411 @@
+"""The aircraft TOML file: read it into an :class:`~fusevib.structure.aircraft.AircraftConfig`.
+
+``fusevib init aircraft --out FILE.toml`` writes :data:`DEFAULT_TOML`, the thesis's UAV with
+every key, its unit and its meaning; keys left out of a file take those defaults. Errors name
+the file, the line and the key (``aircraft.toml, line 4: wing.semi_span: expected ...``).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import os
+import re
+import tomllib
+from pathlib import Path
+from typing import Any, TypeVar
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.structure.aircraft import (
+    AircraftConfig,
+    FuselageConfig,
+    PointMass,
+    SectionProperties,
+    SolidSection,
+    SupportKind,
+    SupportsConfig,
+    WingConfig,
+    WingStructure,
+)
+
+_E = TypeVar("_E", bound=enum.Enum)
+
+DEFAULT_TOML = """\
+# fusevib aircraft model. SI units throughout. Defaults: the thesis's BTE Super Hauler-sized UAV.
+
+[wing]
+semi_span = 1.651          # m: elastic length of one wing, from its root at the fuselage side to its tip
+chord = 0.65               # m: wing chord (thesis Table 5)
+n_elements = 30            # elements along each wing's span (one per sensor patch: 30 in thesis Ch. 5)
+structure = "beam"         # "beam" (Timoshenko stick model) or "plate" (Quad4 shell; needs a solid section)
+chordwise_elements = 4     # plate elements across the chord (plate wings only; at least 4)
+
+[wing.section]
+# Either a solid section (thickness and material) or explicit properties
+# (EI_flap, EI_chord in N m^2, GJ in N m^2, EA in N, mass_per_length in kg/m,
+# polar_inertia_per_length in kg m); not both.
+thickness = 0.0206961      # m: section thickness (thesis Appendix B script)
+
+[wing.section.material]
+E = 2.0e9                  # Pa: Young's modulus (light composite; thesis Table 6 is not in its text)
+nu = 0.3                   # Poisson's ratio (-)
+rho = 90.05                # kg/m^3: density, gives 2 kg per wing (thesis Table 1)
+
+[fuselage]
+length = 3.048             # m: fuselage length (thesis Table 5)
+width = 0.323              # m: maximum fuselage width (thesis Table 5)
+height = 0.323             # m: fuselage height (not in the thesis; taken equal to the width)
+mass = 10.0                # kg: fuselage mass (thesis Table 1)
+
+[supports]
+kind = "elastic"           # "fixed" (clamped fuselage), "elastic" (foundation) or "free" (free-free)
+top_face_stiffness = 32506.0   # N/m^3: elastic foundation on the top face (thesis Ch. 3)
+side_face_stiffness = 29818.0  # N/m^3: elastic foundation on one side face (thesis Ch. 3)
+
+[damping]
+modal_ratio = 0.05         # -: modal damping ratio of every mode (thesis: 5 %)
+# Or Rayleigh damping C = alpha M + beta K instead of modal_ratio (not both):
+# rayleigh_alpha = 0.5     # 1/s: mass-proportional coefficient
+# rayleigh_beta = 1.0e-4   # s: stiffness-proportional coefficient
+
+# Point masses (payload, avionics), as many as needed:
+# [[point_mass]]
+# name = "battery"         # label
+# mass = 1.5               # kg
+# position = [0.3, 0.0, -0.05]   # m: x forward, y right, z up, from the fuselage centre
+"""
+
+_SCHEMA: dict[str, tuple[str, ...]] = {
+    "": ("wing", "fuselage", "supports", "damping", "point_mass"),
+    "wing": ("semi_span", "chord", "n_elements", "structure", "chordwise_elements", "section"),
+    "wing.section": (
+        "thickness",
+        "material",
+        "EI_flap",
+        "EI_chord",
+        "GJ",
+        "EA",
+        "mass_per_length",
+        "polar_inertia_per_length",
+    ),
+    "wing.section.material": ("E", "nu", "rho"),
+    "fuselage": ("length", "width", "height", "mass"),
+    "supports": ("kind", "top_face_stiffness", "side_face_stiffness"),
+    "damping": ("modal_ratio", "rayleigh_alpha", "rayleigh_beta"),
+    "point_mass": ("name", "mass", "position"),
+}
+_EXPLICIT = ("EI_flap", "EI_chord", "GJ", "EA", "mass_per_length", "polar_inertia_per_length")
+
+
+class _Locator:
+    """Line numbers of ``table.key`` in a TOML text (tomllib gives values, not positions)."""
+
+    def __init__(self, text: str, source: str) -> None:
+        self.source = source
+        self.lines: dict[str, int] = {}
+        table = ""
+        counts: dict[str, int] = {}
+        for number, raw in enumerate(text.splitlines(), start=1):
+            line = raw.split("#", 1)[0].strip()
+            header = re.fullmatch(r"\[\[?\s*([A-Za-z0-9_.\s]+?)\s*\]?\]", line)
+            if header:
+                table = header.group(1).replace(" ", "")
+                if line.startswith("[["):
+                    counts[table] = counts.get(table, 0) + 1
+                    table = f"{table}[{counts[table] - 1}]"
+                self.lines.setdefault(table, number)
+                continue
+            assignment = re.match(r"([A-Za-z0-9_]+)\s*=", line)
+            if assignment:
+                key = f"{table}.{assignment.group(1)}" if table else assignment.group(1)
+                self.lines.setdefault(key, number)
+
+    def where(self, path: str) -> str:
+        line = self.lines.get(path)
+        if line is None:
+            parent = path.rsplit(".", 1)[0] if "." in path else ""
+            line = self.lines.get(parent)
+        at = f", line {line}" if line is not None else ""
+        return f"{self.source}{at}: {path}"
+
+
+def _number(value: Any, where: str, unit: str, *, positive: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValidationError(f"{where}: expected a number ({unit}), got {value!r}")
+    number = float(value)
+    if not math.isfinite(number) or (positive and number <= 0.0):
+        raise ValidationError(f"{where}: expected a positive number ({unit}), got {value!r}")
+    return number
+
+
+def _check_keys(
+    table: dict[str, Any], name: str, locate: _Locator, schema_name: str | None = None
+) -> None:
+    allowed = _SCHEMA[schema_name if schema_name is not None else name]
+    for key in table:
+        if key not in allowed:
+            path = f"{name}.{key}" if name else key
+            raise ValidationError(
+                f"{locate.where(path)}: unknown key; expected one of {', '.join(allowed)}"
+            )
+
+
+def _choice(kind: type[_E], value: Any, where: str) -> _E:
+    """``value`` as a member of the string enum ``kind``, or an error listing the choices."""
+    try:
+        return kind(value)
+    except ValueError:
+        choices = [f'"{member.value}"' for member in kind]
+        listed = ", ".join(choices[:-1]) + f" or {choices[-1]}" if len(choices) > 1 else choices[0]
+        raise ValidationError(f"{where}: expected {listed}, got {value!r}") from None
+
+
+def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfig:
+    """Build an :class:`AircraftConfig` from TOML text; keys left out take the defaults.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text (see :data:`DEFAULT_TOML` for every key and its SI unit).
+    source : str
+        The file's name, as error messages call it.
+
+    Returns
+    -------
+    AircraftConfig
+        The aircraft description.
+    """
+    try:
+        content = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValidationError(f"{source}: {exc}") from None
+    defaults = tomllib.loads(DEFAULT_TOML)
+    locate = _Locator(text, source)
+    _check_keys(content, "", locate)
+
+    def table(name: str) -> dict[str, Any]:
+        value = content.get(name, {})
+        if not isinstance(value, dict):
+            raise ValidationError(f"{locate.where(name)}: expected a table [{name}]")
+        return value
+
+    wing = table("wing")
+    _check_keys(wing, "wing", locate)
+    section_raw = wing.get("section", None)
+    if section_raw is not None and not isinstance(section_raw, dict):
+        raise ValidationError(f"{locate.where('wing.section')}: expected a table [wing.section]")
+    section_given = section_raw if section_raw is not None else defaults["wing"]["section"]
+    _check_keys(section_given, "wing.section", locate)
+
+    def value(
+        tbl: dict[str, Any], default_tbl: dict[str, Any], key: str, path: str, unit: str
+    ) -> float:
+        return _number(tbl.get(key, default_tbl[key]), locate.where(path), unit)
+
+    d_wing = defaults["wing"]
+    semi_span = value(wing, d_wing, "semi_span", "wing.semi_span", "m")
+    chord = value(wing, d_wing, "chord", "wing.chord", "m")
+    n_raw = wing.get("n_elements", d_wing["n_elements"])
+    if isinstance(n_raw, bool) or not isinstance(n_raw, int) or n_raw < 1:
+        raise ValidationError(
+            f"{locate.where('wing.n_elements')}: expected a positive integer, got {n_raw!r}"
+        )
+    structure = _choice(
+        WingStructure, wing.get("structure", d_wing["structure"]), locate.where("wing.structure")
+    )
+    across = wing.get("chordwise_elements", d_wing["chordwise_elements"])
+    if isinstance(across, bool) or not isinstance(across, int) or across < 4:
+        # pyfe3d's Quad4 has an hourglass mode that makes strips one element wide far too
+        # flexible in torsion; four across the chord is the floor.
+        raise ValidationError(
+            f"{locate.where('wing.chordwise_elements')}: expected an integer >= 4 (narrower "
+            f"plate strips are too flexible in torsion), got {across!r}"
+        )
+    solid_section: SolidSection | None = None
+    explicit = [k for k in _EXPLICIT if k in section_given]
+    solid = [k for k in ("thickness", "material") if k in section_given]
+    if explicit and solid:
+        raise ValidationError(
+            f"{locate.where('wing.section.' + solid[0])}: give either a solid section (thickness, "
+            f"material) or explicit properties ({', '.join(_EXPLICIT)}), not both"
+        )
+    if explicit:
+        missing = [k for k in _EXPLICIT if k not in section_given]
+        if missing:
+            raise ValidationError(f"{locate.where('wing.section')}: missing key {missing[0]!r}")
+        units = {
+            "EI_flap": "N m^2",
+            "EI_chord": "N m^2",
+            "GJ": "N m^2",
+            "EA": "N",
+            "mass_per_length": "kg/m",
+            "polar_inertia_per_length": "kg m",
+        }
+        section = SectionProperties(
+            **{
+                k: _number(section_given[k], locate.where(f"wing.section.{k}"), units[k])
+                for k in _EXPLICIT
+            }
+        )
+    else:
+        if "thickness" not in section_given or "material" not in section_given:
+            absent = "thickness" if "thickness" not in section_given else "material"
+            raise ValidationError(f"{locate.where('wing.section')}: missing key {absent!r}")
+        material = section_given["material"]
+        if not isinstance(material, dict):
+            raise ValidationError(f"{locate.where('wing.section.material')}: expected a table")
+        _check_keys(material, "wing.section.material", locate)
+        for key in ("E", "nu", "rho"):
+            if key not in material:
+                raise ValidationError(
+                    f"{locate.where('wing.section.material')}: missing key {key!r}"
+                )
+        thickness = _number(section_given["thickness"], locate.where("wing.section.thickness"), "m")
+        nu = _number(material["nu"], locate.where("wing.section.material.nu"), "-", positive=False)
+        if not 0.0 <= nu < 0.5:
+            raise ValidationError(
+                f"{locate.where('wing.section.material.nu')}: expected 0 <= nu < 0.5, got {nu}"
+            )
+        solid_section = SolidSection(
+            thickness=thickness,
+            E=_number(material["E"], locate.where("wing.section.material.E"), "Pa"),
+            nu=nu,
+            rho=_number(material["rho"], locate.where("wing.section.material.rho"), "kg/m^3"),
+        )
+        section = SectionProperties.solid(chord, thickness, solid_section.E, nu, solid_section.rho)
+    if structure is WingStructure.PLATE and solid_section is None:
+        raise ValidationError(
+            f"{locate.where('wing.structure')}: a plate wing needs a solid section "
+            "(wing.section thickness and material), not explicit beam properties"
+        )
+    fus = table("fuselage")
+    _check_keys(fus, "fuselage", locate)
+    d_fus = defaults["fuselage"]
+    fuselage = FuselageConfig(
+        **{
+            k: value(fus, d_fus, k, f"fuselage.{k}", "kg" if k == "mass" else "m")
+            for k in ("length", "width", "height", "mass")
+        }
+    )
+    sup = table("supports")
+    _check_keys(sup, "supports", locate)
+    d_sup = defaults["supports"]
+    kind = _choice(SupportKind, sup.get("kind", d_sup["kind"]), locate.where("supports.kind"))
+    supports = SupportsConfig(
+        kind=kind,
+        top_face_stiffness=value(
+            sup, d_sup, "top_face_stiffness", "supports.top_face_stiffness", "N/m^3"
+        ),
+        side_face_stiffness=value(
+            sup, d_sup, "side_face_stiffness", "supports.side_face_stiffness", "N/m^3"
+        ),
+    )
+    damp = table("damping")
+    _check_keys(damp, "damping", locate)
+    ratio = _number(
+        damp.get("modal_ratio", defaults["damping"]["modal_ratio"]),
+        locate.where("damping.modal_ratio"),
+        "-",
+        positive=False,
+    )
+    if not 0.0 <= ratio < 1.0:
+        raise ValidationError(
+            f"{locate.where('damping.modal_ratio')}: expected 0 <= ratio < 1, got {ratio}"
+        )
+    rayleigh: tuple[float, float] | None = None
+    given = [k for k in ("rayleigh_alpha", "rayleigh_beta") if k in damp]
+    if given:
+        if "modal_ratio" in damp:
+            raise ValidationError(
+                f"{locate.where('damping.' + given[0])}: give either modal_ratio or "
+                "rayleigh_alpha and rayleigh_beta, not both"
+            )
+        if len(given) == 1:
+            other = "rayleigh_beta" if given[0] == "rayleigh_alpha" else "rayleigh_alpha"
+            raise ValidationError(f"{locate.where('damping')}: missing key {other!r}")
+        rayleigh = (
+            _number(
+                damp["rayleigh_alpha"],
+                locate.where("damping.rayleigh_alpha"),
+                "1/s",
+                positive=False,
+            ),
+            _number(
+                damp["rayleigh_beta"], locate.where("damping.rayleigh_beta"), "s", positive=False
+            ),
+        )
+        if min(rayleigh) < 0.0:
+            raise ValidationError(
+                f"{locate.where('damping.rayleigh_alpha')}: expected alpha, beta >= 0, got {rayleigh}"
+            )
+    masses = []
+    raw_masses = content.get("point_mass", [])
+    if not isinstance(raw_masses, list):
+        raise ValidationError(f"{locate.where('point_mass')}: expected [[point_mass]] tables")
+    for index, entry in enumerate(raw_masses):
+        name = f"point_mass[{index}]"
+        _check_keys(entry, name, locate, "point_mass")
+        for key in ("name", "mass", "position"):
+            if key not in entry:
+                raise ValidationError(f"{locate.where(name)}: missing key {key!r}")
+        position = entry["position"]
+        if not isinstance(position, list) or len(position) != 3:
+            raise ValidationError(
+                f"{locate.where(name + '.position')}: expected [x, y, z] in m, got {position!r}"
+            )
+        x, y, z = (
+            _number(v, locate.where(name + ".position"), "m", positive=False) for v in position
+        )
+        masses.append(
+            PointMass(
+                str(entry["name"]),
+                _number(entry["mass"], locate.where(name + ".mass"), "kg"),
+                (x, y, z),
+            )
+        )
+    return AircraftConfig(
+        wing=WingConfig(
+            semi_span=semi_span,
+            chord=chord,
+            n_elements=n_raw,
+            section=section,
+            solid=solid_section,
+            structure=structure,
+            chordwise_elements=across,
+        ),
+        fuselage=fuselage,
+        supports=supports,
+        damping_ratio=ratio,
+        point_masses=tuple(masses),
+        rayleigh=rayleigh,
+    )
+
+
+def read_aircraft(path: str | os.PathLike[str]) -> AircraftConfig:
+    """Read an aircraft TOML file (see :data:`DEFAULT_TOML`).
+
+    Parameters
+    ----------
+    path : path-like
+        The file; error messages name it.
+
+    Returns
+    -------
+    AircraftConfig
+        The aircraft description.
+    """
+    source = Path(path)
+    if not source.is_file():
+        raise ValidationError(f"aircraft file {str(source)!r} does not exist")
+    return parse_aircraft(source.read_text(encoding="utf-8"), source=source.name)
+
+
+def default_aircraft() -> AircraftConfig:
+    """The thesis UAV: :data:`DEFAULT_TOML` read.
+
+    Returns
+    -------
+    AircraftConfig
+        The default aircraft description.
+    """
+    return parse_aircraft(DEFAULT_TOML, source="default")

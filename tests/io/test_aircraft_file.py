@@ -1,0 +1,110 @@
+"""The aircraft TOML: defaults from the thesis, and errors that name the file, line and key."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.io.aircraft_file import DEFAULT_TOML, default_aircraft, parse_aircraft, read_aircraft
+from fusevib.structure.aircraft import SupportKind
+
+
+def test_defaults_are_the_thesis_uav() -> None:
+    aircraft = default_aircraft()
+    assert aircraft.wing.chord == 0.65  # Table 5
+    assert aircraft.fuselage.length == 3.048  # Table 5
+    assert aircraft.fuselage.width == 0.323
+    assert aircraft.fuselage.mass == 10.0  # Table 1
+    # The default section's density gives the 2 kg wing of Table 1 over the semi-span.
+    assert aircraft.wing.section.mass_per_length * aircraft.wing.semi_span == pytest.approx(
+        2.0, rel=1e-4
+    )
+    assert aircraft.supports.kind is SupportKind.ELASTIC
+    assert aircraft.supports.top_face_stiffness == 32506.0  # thesis Ch. 3
+    assert aircraft.supports.side_face_stiffness == 29818.0
+
+
+def test_explicit_section_and_partial_files() -> None:
+    text = """
+[wing]
+semi_span = 1.2
+[wing.section]
+EI_flap = 1000.0
+EI_chord = 50000.0
+GJ = 800.0
+EA = 1e7
+mass_per_length = 1.5
+polar_inertia_per_length = 0.05
+[supports]
+kind = "free"
+"""
+    aircraft = parse_aircraft(text)
+    assert aircraft.wing.semi_span == 1.2
+    assert aircraft.wing.section.EI_flap == 1000.0
+    assert aircraft.supports.kind is SupportKind.FREE
+    assert aircraft.fuselage.mass == 10.0  # not given: default
+    assert math.isclose(aircraft.damping_ratio, 0.05)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            ("semi_span = 1.651", "semi_span = -1.0"),
+            r"line 4: wing\.semi_span: expected a positive number \(m\)",
+        ),
+        (
+            ("chord = 0.65", "chord = 'wide'"),
+            r"line 5: wing\.chord: expected a number \(m\), got 'wide'",
+        ),
+        (
+            ("n_elements = 30", "n_elements = 30\nspan_ratio = 2"),
+            r"line 7: wing\.span_ratio: unknown key",
+        ),
+        (
+            ('kind = "elastic"', 'kind = "springy"'),
+            r"supports\.kind: expected \"fixed\", \"elastic\" or \"free\"",
+        ),
+        (
+            ("thickness = 0.0206961", "thickness = 0.0206961\nGJ = 5.0"),
+            r"give either a solid section",
+        ),
+        (("E = 2.0e9", "E_modulus = 2.0e9"), r"wing\.section\.material\.E_modulus: unknown key"),
+        (("semi_span = 1.651", "semi_span = "), r"aircraft\.toml: Invalid value \(at line 4"),
+    ],
+)
+def test_errors_name_the_file_line_and_key(change: tuple[str, str], message: str) -> None:
+    text = DEFAULT_TOML.replace(*change)
+    with pytest.raises(ValidationError, match=message):
+        parse_aircraft(text, source="aircraft.toml")
+
+
+def test_read_aircraft_names_the_file(tmp_path: Path) -> None:
+    target = tmp_path / "plane.toml"
+    target.write_text(DEFAULT_TOML)
+    assert read_aircraft(target) == default_aircraft()
+    target.write_text(DEFAULT_TOML.replace("chord = 0.65", "chord = 0"))
+    with pytest.raises(ValidationError, match=r"^plane\.toml, line 5: wing\.chord: expected a"):
+        read_aircraft(target)
+    with pytest.raises(ValidationError, match=r"^aircraft file '.*none\.toml' does not exist$"):
+        read_aircraft(tmp_path / "none.toml")
+
+
+def test_damping_is_modal_or_rayleigh_not_both() -> None:
+    both = "[damping]\nmodal_ratio = 0.05\nrayleigh_alpha = 0.5\nrayleigh_beta = 1e-4\n"
+    with pytest.raises(ValidationError, match=r"either modal_ratio or rayleigh_alpha"):
+        parse_aircraft(both, source="a.toml")
+    half = "[damping]\nrayleigh_alpha = 0.5\n"
+    with pytest.raises(
+        ValidationError, match=r"a.toml, line 1: damping: missing key 'rayleigh_beta'"
+    ):
+        parse_aircraft(half, source="a.toml")
+    config = parse_aircraft("[damping]\nrayleigh_alpha = 0.5\nrayleigh_beta = 1e-4\n")
+    assert config.rayleigh == (0.5, 1e-4)
+    omega = np.array([0.0, 10.0])
+    # 2 zeta omega = alpha + beta omega^2: the rigid-body mode gets alpha.
+    assert np.allclose(config.modal_damping(omega), [0.5, 0.5 + 1e-2])

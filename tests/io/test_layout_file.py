@@ -1,0 +1,60 @@
+"""LAYOUT.toml: patches with shared or per-patch values; errors name the file, line and key."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fusevib.core.exceptions import ValidationError
+from fusevib.io.layout_file import read_layout
+
+LAYOUT = """\
+h31 = 0.4e9
+h_s = 2e-3
+h_b = 0.02
+
+[[patch]]
+x_start = 0.0
+x_end = 0.1
+
+[[patch]]
+x_start = 0.1
+x_end = 0.25
+h31 = 0.38e9
+"""
+
+
+def test_shared_values_and_per_patch_overrides(tmp_path: Path) -> None:
+    path = tmp_path / "layout.toml"
+    path.write_text(LAYOUT)
+    layout = read_layout(path)
+    assert layout.n_patches == 2
+    assert np.allclose(layout.x_start, [0.0, 0.1])
+    assert np.allclose(layout.x_end, [0.1, 0.25])
+    assert np.allclose(layout.h31, [0.4e9, 0.38e9])
+    assert np.allclose(layout.h_b, [0.02, 0.02])
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (("x_end = 0.25\n", ""), r"^layout\.toml, line 9 \(\[\[patch\]\] 2\): missing key 'x_end'"),
+        (("h_b = 0.02", "h_b = 0.02\ncolour = 1"), r"^layout\.toml, line 4: unknown key 'colour'"),
+        (("x_end = 0.1\n", "x_end = 'far'\n"), r"^layout\.toml, line 5 .*x_end: expected a number"),
+        (("h31 = 0.4e9", "h31 = "), r"^layout\.toml: "),
+    ],
+)
+def test_errors_name_the_file_and_line(
+    tmp_path: Path, change: tuple[str, str], message: str
+) -> None:
+    path = tmp_path / "layout.toml"
+    path.write_text(LAYOUT.replace(*change, 1))
+    with pytest.raises(ValidationError, match=message):
+        read_layout(path)
+
+
+def test_a_missing_file_is_named(tmp_path: Path) -> None:
+    with pytest.raises(ValidationError, match=r"^file '.*none\.toml' does not exist$"):
+        read_layout(tmp_path / "none.toml")
