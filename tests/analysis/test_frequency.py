@@ -88,3 +88,32 @@ def test_discrete_frf_and_errors(preset):
         frf_state_space(discrete, [6000.0])
     with pytest.raises(ValidationError, match="frequencies >= 0 Hz"):
         frf_full(preset.model, preset.input_dofs, [-1.0])
+
+
+def test_frf_quantity_names_the_response_it_measures():
+    from fusevib.analysis.frequency import FrfQuantity
+
+    assert [q.value for q in FrfQuantity] == ["receptance", "mobility", "accelerance"]
+    assert [q.response_quantity for q in FrfQuantity] == list(ResponseQuantity)
+
+
+@pytest.mark.parametrize(
+    ("name", "power", "unit"),
+    [("receptance", 0, "m"), ("mobility", 1, "m/s"), ("accelerance", 2, "m/s^2")],
+)
+def test_state_space_frf_of_each_quantity_is_the_time_derivative(preset, name, power, unit):
+    from fusevib.analysis.frequency import FrfQuantity
+
+    quantity = FrfQuantity(name)
+    f = np.linspace(0.0, 40.0, 81)
+    system = structural_state_space(preset.model, preset.input_dofs)
+    receptance = frf_state_space(system, f).H
+    result = frf_state_space(system, f, quantity=quantity)
+    # (i omega)^n H: the n-th time derivative of the displacement per force.
+    np.testing.assert_allclose(result.H, receptance * (2j * np.pi * f[:, None, None]) ** power)
+    full = frf_full(preset.model, preset.input_dofs, f, quantity=quantity)
+    np.testing.assert_allclose(result.H, full.H, rtol=1e-9, atol=1e-18 * (2 * np.pi * 40) ** power)
+    assert result.output_names == system.output_names  # the model's names, whatever the quantity
+    assert result.output_units == (unit,) * 3
+    by_response = frf_state_space(system, f, quantity=quantity.response_quantity)
+    np.testing.assert_array_equal(by_response.H, result.H)

@@ -9,7 +9,9 @@ The receptance (displacement per force) of ``M q'' + C q' + K q = f`` at ``omega
 
   which can be truncated to the lowest modes.
 
-Mobility (velocity) is ``i omega H`` and accelerance ``-omega^2 H``. At 0 Hz the receptance is
+Mobility (velocity) is ``i omega H`` and accelerance ``-omega^2 H`` (:class:`FrfQuantity`
+names the three FRFs; every function here takes it or the
+:class:`~fusevib.analysis.state_space.ResponseQuantity` it measures). At 0 Hz the receptance is
 the static flexibility ``K^-1`` and, lightly damped, ``|H|`` peaks near the damped
 frequencies ``omega_d``. Phase is in degrees in (-180, 180], the convention ``x = |H| F
 cos(omega t + phase)`` for ``f = F cos(omega t)``.
@@ -17,6 +19,7 @@ cos(omega t + phase)`` for ``f = F cos(omega t)``.
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -35,6 +38,33 @@ from fusevib.core.validation import (
     index_of,
     readonly,
 )
+
+
+class FrfQuantity(enum.Enum):
+    """The three FRFs of a structure, by the response they measure per unit force."""
+
+    RECEPTANCE = "receptance"  # displacement per force, m/N
+    MOBILITY = "mobility"  # velocity per force, m/s/N
+    ACCELERANCE = "accelerance"  # acceleration per force, m/s^2/N
+
+    @property
+    def response_quantity(self) -> ResponseQuantity:
+        """The response this FRF measures: displacement, velocity or acceleration."""
+        return {
+            FrfQuantity.RECEPTANCE: ResponseQuantity.DISPLACEMENT,
+            FrfQuantity.MOBILITY: ResponseQuantity.VELOCITY,
+            FrfQuantity.ACCELERANCE: ResponseQuantity.ACCELERATION,
+        }[self]
+
+
+def _response_quantity(quantity: ResponseQuantity | FrfQuantity) -> ResponseQuantity:
+    if isinstance(quantity, FrfQuantity):
+        return quantity.response_quantity
+    if isinstance(quantity, ResponseQuantity):
+        return quantity
+    raise ValidationError(
+        f"quantity: expected a ResponseQuantity or an FrfQuantity, got {quantity!r}"
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,7 +146,7 @@ def frf_full(
     frequencies_hz: ArrayInput,
     *,
     output_dofs: Sequence[str] | None = None,
-    quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
+    quantity: ResponseQuantity | FrfQuantity = ResponseQuantity.DISPLACEMENT,
 ) -> FrequencyResponse:
     """FRF from the full matrices, ``(K - omega^2 M + i omega C)^-1`` at each frequency.
 
@@ -130,9 +160,16 @@ def frf_full(
         Frequencies (Hz), ``>= 0``.
     output_dofs : sequence of str, optional
         Response DOFs (all by default).
-    quantity : ResponseQuantity, default DISPLACEMENT
+    quantity : ResponseQuantity or FrfQuantity, default DISPLACEMENT
         Receptance (m/N), mobility (m/s/N) or accelerance (m/s^2/N).
+
+    Returns
+    -------
+    FrequencyResponse
+        ``H`` of shape (n_frequencies, n_outputs, n_inputs); outputs named as
+        :meth:`ResponseQuantity.channel_name` names them, inputs ``F_<dof>`` (N).
     """
+    quantity = _response_quantity(quantity)
     f = _frequency_grid(frequencies_hz)
     rows, names, units = _structural_channels(
         model.dof_labels, model.dof_units, input_dofs, output_dofs, quantity
@@ -167,7 +204,7 @@ def frf_modal(
     frequencies_hz: ArrayInput,
     *,
     output_dofs: Sequence[str] | None = None,
-    quantity: ResponseQuantity = ResponseQuantity.DISPLACEMENT,
+    quantity: ResponseQuantity | FrfQuantity = ResponseQuantity.DISPLACEMENT,
     dof_units: Sequence[str] | None = None,
 ) -> FrequencyResponse:
     """FRF by modal superposition, ``sum_r x_r x_r^T / (omega_r^2 - omega^2 + i omega c_r)``.
@@ -183,7 +220,13 @@ def frf_modal(
         As in :func:`frf_full`.
     dof_units : sequence of str, optional
         Unit of each DOF (``"m"`` by default), for the output units.
+
+    Returns
+    -------
+    FrequencyResponse
+        As :func:`frf_full`'s.
     """
+    quantity = _response_quantity(quantity)
     if not modal.classically_damped:
         raise ModelError(
             "modal: modal-superposition FRF needs classical damping; use frf_full for this model"
@@ -215,12 +258,35 @@ def frf_modal(
     )
 
 
-def frf_state_space(model: StateSpaceModel, frequencies_hz: ArrayInput) -> FrequencyResponse:
+def frf_state_space(
+    model: StateSpaceModel,
+    frequencies_hz: ArrayInput,
+    *,
+    quantity: ResponseQuantity | FrfQuantity = ResponseQuantity.DISPLACEMENT,
+) -> FrequencyResponse:
     """FRF ``C (s I - A)^-1 B + D`` of a state-space model at ``s = i omega``.
 
     For a discrete model, ``s I`` becomes ``z I`` with ``z = exp(i omega dt)``; frequencies
     must then be below the Nyquist frequency ``1 / (2 dt)``.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        The system; its outputs are the displacements (m, rad) when ``quantity`` is not
+        displacement.
+    frequencies_hz : array_like, shape (n_frequencies,)
+        Frequencies (Hz), ``>= 0``.
+    quantity : ResponseQuantity or FrfQuantity, default DISPLACEMENT
+        The model's own outputs (receptance, for displacement outputs), or their first
+        (mobility, ``i omega H``) or second (accelerance, ``-omega^2 H``) time derivative.
+
+    Returns
+    -------
+    FrequencyResponse
+        ``H`` of shape (n_frequencies, n_outputs, n_inputs), outputs and inputs named as the
+        model's; output units get ``/s`` or ``/s^2`` with the derivative.
     """
+    kind = _response_quantity(quantity)
     f = _frequency_grid(frequencies_hz)
     omega = 2.0 * np.pi * f
     if model.is_discrete:
@@ -240,11 +306,12 @@ def frf_state_space(model: StateSpaceModel, frequencies_hz: ArrayInput) -> Frequ
             H[k] = model.C @ np.linalg.solve(s * np.eye(n) - model.A, model.B) + model.D
         except np.linalg.LinAlgError:
             raise ModelError(f"model: a pole lies on the frequency axis at {f[k]} Hz") from None
+    H *= _derivative_factor(omega, kind)[:, None, None]
     return FrequencyResponse(
         frequencies_hz=readonly(f),
         H=readonly(H),
         output_names=model.output_names,
         input_names=model.input_names,
-        output_units=model.output_units,
+        output_units=tuple(kind.unit(unit) if unit else unit for unit in model.output_units),
         input_units=model.input_units,
     )
