@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from fusevib.core.validation import ArrayInput, FloatArray
+
 
 class SupportKind(enum.Enum):
     """How the fuselage is held."""
@@ -220,6 +222,48 @@ class AircraftConfig:
             return np.asarray(2.0 * self.damping_ratio * omega)
         alpha, beta = self.rayleigh
         return np.asarray(alpha + beta * omega**2)
+
+    def damping_ratios(self, omega_rad_s: ArrayInput) -> FloatArray:
+        """Damping ratios ``zeta_r`` (fraction of critical) of modes at ``omega_rad_s``.
+
+        ``zeta_r = c_r / (2 omega_r)`` with ``c_r`` from :meth:`modal_damping`: the modal ratio
+        for every elastic mode, ``(alpha / omega_r + beta omega_r) / 2`` under Rayleigh damping.
+        A rigid-body mode (``omega_r = 0``) has no ratio: 0.
+
+        Parameters
+        ----------
+        omega_rad_s : array_like, shape (n_modes,)
+            Undamped natural frequencies (rad/s), ``>= 0``.
+
+        Returns
+        -------
+        ndarray, shape (n_modes,)
+            Damping ratios (-).
+        """
+        omega = np.asarray(omega_rad_s, dtype=float)
+        elastic = omega > 0.0
+        zeta = np.zeros_like(omega)
+        zeta[elastic] = self.modal_damping(omega[elastic]) / (2.0 * omega[elastic])
+        return zeta
+
+    def damped_frequencies(self, omega_rad_s: ArrayInput) -> FloatArray:
+        """Damped natural frequencies ``omega_r sqrt(1 - zeta_r^2)`` (rad/s) of modes at ``omega_rad_s``.
+
+        An overdamped mode (``zeta_r >= 1``) does not oscillate: 0.
+
+        Parameters
+        ----------
+        omega_rad_s : array_like, shape (n_modes,)
+            Undamped natural frequencies (rad/s), ``>= 0``.
+
+        Returns
+        -------
+        ndarray, shape (n_modes,)
+            Damped frequencies (rad/s), with the ratios of :meth:`damping_ratios`.
+        """
+        omega = np.asarray(omega_rad_s, dtype=float)
+        zeta = self.damping_ratios(omega)
+        return np.asarray(omega * np.sqrt(np.clip(1.0 - zeta**2, 0.0, None)))
 
 
 def default_aircraft() -> AircraftConfig:
