@@ -14,7 +14,9 @@ The cases (:class:`AircraftLoadCase`), 5 s at the aircraft's damping (5 % modal 
 
 The model is the modal state space of the lowest ``n_modes`` modes
 (:func:`fusevib.analysis.modal_reduction.modal_state_space`); outputs are the fuselage's six
-DOF (m, rad) then the vertical deflection of every load point (m).
+DOF (m, rad) then the vertical deflection of every load point (m). Its FRF to 1 N on each
+wing, spread evenly over the wing's five points (the thesis's FRF), is
+:func:`wing_resultant_frf` of the point FRFs.
 """
 
 from __future__ import annotations
@@ -26,12 +28,13 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg
 
+from fusevib.analysis.frequency import FrequencyResponse
 from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import FloatArray, as_vector
+from fusevib.core.validation import FloatArray, as_vector, readonly
 from fusevib.structure.fe.aircraft_model import (
     FUSELAGE_DOFS,
     AircraftModel,
@@ -40,6 +43,8 @@ from fusevib.structure.fe.aircraft_model import (
 
 #: Load points per wing in the thesis's Ch. 3.
 POINTS_PER_WING = 5
+#: Inputs of :func:`wing_resultant_frf`: 1 N on each wing, spread over its load points.
+WING_INPUTS = ("F_right_wing", "F_left_wing")
 
 
 class AircraftLoadCase(enum.Enum):
@@ -166,6 +171,48 @@ def aircraft_state_space(
         damping_terms=model.config.modal_damping(excited.natural_frequencies_rad_s),
         load_vectors=loads,
         input_names=names,
+    )
+
+
+def wing_resultant_frf(response: FrequencyResponse) -> FrequencyResponse:
+    """The FRF to 1 N on each wing, spread evenly over that wing's load points.
+
+    A force ``F`` on a wing puts ``F / n`` on each of its ``n`` points, so the column of a wing
+    is the mean of its points' columns.
+
+    Parameters
+    ----------
+    response : FrequencyResponse
+        FRF of :func:`aircraft_state_space` (or any model with its inputs): inputs
+        ``F_R<k>`` (right wing) and ``F_L<k>`` (left wing), N.
+
+    Returns
+    -------
+    FrequencyResponse
+        Same frequencies and outputs; ``H`` of shape (n_frequencies, n_outputs, 2), inputs
+        ``F_right_wing`` and ``F_left_wing`` (N).
+    """
+    names = response.input_names
+    sides = [
+        [j for j, name in enumerate(names) if name.startswith(prefix)] for prefix in ("F_R", "F_L")
+    ]
+    if not all(sides) or sum(map(len, sides)) != len(names):
+        raise ValidationError(
+            "response: expected inputs F_R<k> and F_L<k> (the load points of "
+            f"aircraft_state_space), got {', '.join(names)}"
+        )
+    spread = np.zeros((len(names), len(WING_INPUTS)))
+    for column, points in enumerate(sides):
+        spread[points, column] = 1.0 / len(points)
+    return FrequencyResponse(
+        frequencies_hz=response.frequencies_hz,
+        H=readonly(response.H @ spread),
+        output_names=response.output_names,
+        input_names=WING_INPUTS,
+        output_units=response.output_units,
+        input_units=tuple(response.input_units[points[0]] for points in sides)
+        if response.input_units
+        else (),
     )
 
 
