@@ -1,0 +1,153 @@
+"""``fusevib predictor fit`` and ``predictor eval``: the fuselage predictor from wing sensors."""
+
+from __future__ import annotations
+
+import fnmatch
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+from rich.table import Table
+
+from fusevib.cli.app import app, console
+from fusevib.cli.options import (
+    DataArgument,
+    DataFilesArgument,
+    file_argument,
+    flag_names,
+    parse_names,
+    parse_order,
+    read_data,
+)
+from fusevib.core.exceptions import FusevibError
+
+if TYPE_CHECKING:
+    from fusevib.core.signals import TimeSignals
+
+predictor_app = typer.Typer(
+    name="predictor",
+    help="Fuselage predictor from wing sensors: fit it, evaluate it.",
+    no_args_is_help=True,
+)
+app.add_typer(predictor_app, name="predictor")
+
+
+@predictor_app.command("fit")
+def predictor_fit(
+    data: DataFilesArgument,
+    sensors: Annotated[
+        str,
+        typer.Option(
+            "--sensors",
+            help="Sensor column names, comma-separated; 'V_*' takes every V_ column in order.",
+        ),
+    ],
+    outputs: Annotated[
+        str,
+        typer.Option("--outputs", help="Fuselage column names, comma-separated (or patterns)."),
+    ],
+    out: Annotated[Path, typer.Option("--out", help="Predictor file to write (.json).")],
+    order: Annotated[str, typer.Option("--order", help="Model order or 'auto'.")] = "auto",
+    lead_samples: Annotated[
+        int, typer.Option("--lead-samples", help="Predict this many samples ahead.")
+    ] = 0,
+    max_order: Annotated[
+        int, typer.Option("--max-order", help="Largest order 'auto' considers.")
+    ] = 30,
+    json_output: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
+) -> None:
+    """Fit a fuselage predictor (sensors -> fuselage DOFs) on one or more records.
+
+    Example: fusevib predictor fit flight1.csv flight2.csv --sensors s1,s2 --outputs z,rx --out predictor.json
+    """
+    from fusevib.identification import SubspaceID
+    from fusevib.io import check_writable
+    from fusevib.prediction import FuselagePredictor
+
+    target = check_writable(out, "--out")
+    if target.suffix.lower() != ".json":
+        raise FusevibError(f"--out: expected a .json file name, got {target.name!r}")
+    sensor_names = parse_names(sensors, "--sensors")
+    output_names = parse_names(outputs, "--outputs")
+    records = [read_data(path) for path in data]
+    chosen = parse_order(order)
+    estimator = SubspaceID(
+        order="auto" if chosen is None else chosen,
+        max_order=max_order,
+        feedthrough=True,
+        noise_model=False,
+    )
+    with flag_names(lead_samples="--lead-samples", max_order="--max-order", order="--order"):
+        u = [_select(r, sensor_names, "--sensors", p) for r, p in zip(records, data, strict=True)]
+        y = [_select(r, output_names, "--outputs", p) for r, p in zip(records, data, strict=True)]
+        predictor = FuselagePredictor(estimator=estimator, lead_samples=lead_samples).fit(u, y)
+    predictor.save(target)
+    summary = {
+        "order": predictor.order_,
+        "lead_time_s": predictor.lead_time_s_,
+        "fit_percent_training": predictor.fit_percent_,
+    }
+    if json_output:
+        typer.echo(json.dumps(summary))
+        return
+    table = Table(title=f"fuselage predictor -> {target}")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_row("order", str(predictor.order_))
+    table.add_row("lead (s)", f"{predictor.lead_time_s_:g}")
+    for name, value in predictor.fit_percent_.items():
+        table.add_row(f"fit % on training data: {name}", f"{value:.2f}")
+    console().print(table)
+
+
+@predictor_app.command("eval")
+def predictor_eval(
+    predictor_file: Annotated[Path, typer.Argument(help="Predictor written by 'predictor fit'.")],
+    data: DataArgument,
+    json_output: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Fit (%) of a predictor's predictions on a record it was not fitted on.
+
+    Prints {"fit_percent": {output: value}, "lead_time_s": ...} with --json.
+
+    Example: fusevib predictor eval predictor.json validation.csv --json
+    """
+    from fusevib.prediction import FuselagePredictor
+
+    with file_argument("PREDICTOR"):
+        predictor = FuselagePredictor.load(predictor_file)
+    record = read_data(data)
+    model = predictor.model_
+    sensors = _select(record, model.input_names, "predictor sensors", data)
+    outputs = _select(record, model.output_names, "predictor outputs", data)
+    with file_argument("DATA"):
+        fits = predictor.score(sensors, outputs)
+    if json_output:
+        typer.echo(json.dumps({"fit_percent": fits, "lead_time_s": predictor.lead_time_s_}))
+        return
+    table = Table(title=f"fit % of {predictor_file.name} on {data.name}")
+    table.add_column("output")
+    table.add_column("fit %", justify="right")
+    for name, value in fits.items():
+        table.add_row(name, f"{value:.2f}")
+    console().print(table)
+
+
+def _select(record: TimeSignals, names: Sequence[str], what: str, path: Path) -> TimeSignals:
+    """The named channels of a record (``V_*`` matches every ``V_`` column, in file order).
+
+    An unknown name, or a pattern that matches nothing, is an error naming ``what`` and the
+    record's columns.
+    """
+    chosen: list[str] = []
+    for name in names:
+        matches = fnmatch.filter(record.names, name) if any(c in name for c in "*?[") else []
+        if name not in record.names and not matches:
+            raise FusevibError(
+                f"{what}: unknown column {name!r} in {path.name}; "
+                f"its columns are: {', '.join(record.names)}"
+            )
+        chosen += [m for m in (matches or [name]) if m not in chosen]
+    return record.select(chosen)
