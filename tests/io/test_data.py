@@ -45,8 +45,9 @@ def test_csv_with_time_printed_to_few_digits_is_uniform(tmp_path) -> None:  # ty
 def test_bad_csv_is_refused_with_a_reason(tmp_path, text: str, message: str) -> None:  # type: ignore[no-untyped-def]
     path = tmp_path / "bad.csv"
     path.write_text(text)
-    with pytest.raises(ValidationError, match=message):
+    with pytest.raises(ValidationError, match=message) as caught:
         read_signals(path)
+    assert str(caught.value).startswith("bad.csv: ")  # the file, not a command-line name
 
 
 def test_netcdf3_and_mat(tmp_path, rng: np.random.Generator) -> None:  # type: ignore[no-untyped-def]
@@ -82,5 +83,5 @@ def test_unsupported_files(tmp_path) -> None:  # type: ignore[no-untyped-def]
         ValidationError, match=r"expected a \.csv, \.nc or \.mat file, got 'd\.xlsx'"
     ):
         read_signals(tmp_path / "d.xlsx")
-    with pytest.raises(ValidationError, match=r"DATA: file .* does not exist"):
+    with pytest.raises(ValidationError, match=r"^file '.*missing\.csv' does not exist$"):
         read_signals(tmp_path / "missing.csv")

@@ -52,7 +52,7 @@ def test_json_keys_are_the_documented_ones(tmp_path, stored: StoredModel) -> Non
 def test_bad_model_files(tmp_path, stored: StoredModel) -> None:  # type: ignore[no-untyped-def]
     path = tmp_path / "model.json"
     path.write_text("{not json")
-    with pytest.raises(ValidationError, match=r"MODEL: model\.json is not valid JSON"):
+    with pytest.raises(ValidationError, match=r"^model\.json is not valid JSON"):
         read_model(path)
     path.write_text(json.dumps({"format": "other"}))
     with pytest.raises(ValidationError, match=r"expected format 'fusevib\.statespace/1'"):
@@ -61,7 +61,7 @@ def test_bad_model_files(tmp_path, stored: StoredModel) -> None:  # type: ignore
     content = json.loads(path.read_text())
     del content["C"]
     path.write_text(json.dumps(content))
-    with pytest.raises(ValidationError, match="missing key 'C'"):
+    with pytest.raises(ValidationError, match=r"^model\.json: missing key 'C'"):
         read_model(path)
     content["C"] = [[1.0, 2.0]]
     path.write_text(json.dumps(content))

@@ -83,7 +83,7 @@ def test_existing_report_is_kept_when_a_rerun_fails(tmp_path, monkeypatch):
 def test_progress_is_a_bar_on_a_terminal_and_lines_otherwise():
     from rich.console import Console
 
-    from fusevib.cli import stage_progress
+    from fusevib.cli.reproduce import stage_progress
 
     plain = io.StringIO()
     with stage_progress(Console(file=plain, force_terminal=False)) as progress:

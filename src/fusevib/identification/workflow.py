@@ -1,4 +1,9 @@
-"""File-to-model workflows behind ``fusevib identify``, ``compare`` and ``predict``."""
+"""File-to-model workflows behind ``fusevib identify``, ``compare`` and ``predict``.
+
+Records are :class:`~fusevib.core.signals.TimeSignals` read from files; columns are picked by
+name. Errors name the Python argument at fault (``input_names: unknown column 'F9' in
+a.csv; ...``) and the record's source (its file name).
+"""
 
 from __future__ import annotations
 
@@ -14,28 +19,34 @@ from fusevib.identification.conversion import modal_parameters
 from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.metrics import Comparison, compare, fit_percent
 from fusevib.identification.pem import Criterion, refine
-from fusevib.identification.simulation import simulate_model
+from fusevib.identification.simulation import discrete_response
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.io.models import StoredModel
 
 
-def parse_names(text: str, option: str) -> tuple[str, ...]:
-    """Split a comma-separated list of column names (``--input a,b,c``)."""
-    names = tuple(part.strip() for part in text.split(","))
-    if not text.strip() or any(not name for name in names):
-        raise ValidationError(f"{option}: expected comma-separated column names, got {text!r}")
-    repeated = sorted({n for n in names if names.count(n) > 1})
-    if repeated:
-        raise ValidationError(f"{option}: repeated column names: {', '.join(repeated)}")
-    return names
+def columns(signals: TimeSignals, names: Sequence[str], label: str, source: str) -> FloatArray:
+    """The named columns of ``signals``, or an error naming ``label`` and the valid columns.
 
+    Parameters
+    ----------
+    signals : TimeSignals
+        The record.
+    names : sequence of str
+        Columns to pick, in this order.
+    label : str
+        What asked for the names, the message's first word (``"input_names"``).
+    source : str
+        Where the record comes from (its file name), for the message.
 
-def columns(signals: TimeSignals, names: Sequence[str], option: str, source: str) -> FloatArray:
-    """The named columns of ``signals``, or an error naming the option and the valid columns."""
+    Returns
+    -------
+    ndarray, shape (n_samples, len(names))
+        The columns.
+    """
     missing = [name for name in names if name not in signals.names]
     if missing:
         raise ValidationError(
-            f"{option}: unknown column {missing[0]!r} in {source}; "
+            f"{label}: unknown column {missing[0]!r} in {source}; "
             f"its columns are: {', '.join(signals.names)}"
         )
     return signals.select(names).values
@@ -52,8 +63,8 @@ class Identified:
 
 def identify_signals(
     records: Sequence[TimeSignals],
-    inputs: Sequence[str],
-    outputs: Sequence[str],
+    input_names: Sequence[str],
+    output_names: Sequence[str],
     *,
     order: int | None,
     method: SubspaceMethod,
@@ -68,19 +79,42 @@ def identify_signals(
     """Identify one model from named columns of one or several records (experiments).
 
     Every record must have the same sample time; each gets its own initial state.
+
+    Parameters
+    ----------
+    records : sequence of TimeSignals
+        The experiments, each with every input and output column.
+    input_names, output_names : sequence of str
+        Columns of the inputs ``u`` and of the outputs ``y``; no name in both.
+    order : int or None
+        Model order; ``None`` chooses it by ``order_criterion`` (up to ``max_order``).
+    method, horizon, max_order, feedthrough, noise_model, order_criterion
+        As in :class:`~fusevib.identification.estimator.SubspaceID`.
+    refine_criterion : Criterion, optional
+        Refine the subspace model by prediction-error minimisation of this criterion.
+    sources : sequence of str, optional
+        Where each record comes from (file names), for messages and the provenance;
+        ``record 1``, ``record 2``, ... by default.
+
+    Returns
+    -------
+    Identified
+        The stored model (with its provenance: order, horizons, fits, modal parameters), the
+        estimator, and whether it was refined.
     """
+    inputs, outputs = tuple(input_names), tuple(output_names)
     overlap = sorted(set(inputs) & set(outputs))
     if overlap:
-        raise ValidationError(f"--output: {overlap[0]!r} is also an input")
+        raise ValidationError(f"output_names: {overlap[0]!r} is also an input")
     names = list(sources) or [f"record {i + 1}" for i in range(len(records))]
-    us = [columns(r, inputs, "--input", src) for r, src in zip(records, names, strict=True)]
-    ys = [columns(r, outputs, "--output", src) for r, src in zip(records, names, strict=True)]
+    us = [columns(r, inputs, "input_names", src) for r, src in zip(records, names, strict=True)]
+    ys = [columns(r, outputs, "output_names", src) for r, src in zip(records, names, strict=True)]
     dt = records[0].dt
     for record, src in zip(records[1:], names[1:], strict=True):
         if abs(record.dt - dt) > 1e-6 * dt:
             raise ValidationError(
-                f"DATA: {src} is sampled every {record.dt:.6g} s, {names[0]} every {dt:.6g} s; "
-                "resample one of them first"
+                f"records: {src} is sampled every {record.dt:.6g} s, {names[0]} every "
+                f"{dt:.6g} s; resample one of them first"
             )
     first = records[0]
     estimator = SubspaceID(
@@ -126,7 +160,7 @@ def identify_signals(
             "evaluations": result.iterations,
             "converged": result.converged,
         }
-        y_hat, _ = simulate_model(model, us[0], x0[0])
+        y_hat, _ = discrete_response(model, us[0], x0[0])
         provenance["fit_percent_estimation"] = dict(
             zip(outputs, map(float, fit_percent(ys[0], y_hat)), strict=True)
         )
@@ -142,7 +176,7 @@ def identify_signals(
 
 def _model_data(stored: StoredModel, signals: TimeSignals, source: str) -> tuple[FloatArray, float]:
     model = stored.model
-    u = columns(signals, model.input_names, "MODEL inputs", source)
+    u = columns(signals, model.input_names, "model inputs", source)
     dt = signals.dt
     if model.dt is None or abs(dt - model.dt) > 1e-6 * model.dt:
         raise ValidationError(
@@ -157,11 +191,30 @@ def compare_signals(
     *,
     estimate_x0: bool = False,
     steps: int | None = None,
-    source: str = "DATA",
+    source: str = "signals",
 ) -> Comparison:
-    """Fit of a stored model on named columns of ``signals``."""
+    """Fit of a stored model on named columns of ``signals``.
+
+    Parameters
+    ----------
+    stored : StoredModel
+        The model; its ``x0`` (zero if ``None``) starts the simulation.
+    signals : TimeSignals
+        A record with the model's input and output columns, at the model's sample time.
+    estimate_x0 : bool
+        Estimate the initial state on this record instead (least squares).
+    steps : int, optional
+        ``steps``-ahead prediction instead of simulation (samples).
+    source : str
+        Where the record comes from (its file name), for messages.
+
+    Returns
+    -------
+    Comparison
+        Fit (%) per output, and the simulated outputs.
+    """
     u, _ = _model_data(stored, signals, source)
-    y = columns(signals, stored.model.output_names, "MODEL outputs", source)
+    y = columns(signals, stored.model.output_names, "model outputs", source)
     return compare(stored.model, u, y, steps=steps, x0=stored.x0, estimate_x0=estimate_x0)
 
 
@@ -170,20 +223,35 @@ def predict_signals(
     signals: TimeSignals,
     *,
     estimate_x0: bool = False,
-    source: str = "DATA",
+    source: str = "signals",
 ) -> TimeSignals:
     """Simulated outputs of a stored model for the inputs in ``signals``.
 
-    With ``estimate_x0`` the measured outputs (same names as the model's) must be present.
+    Parameters
+    ----------
+    stored : StoredModel
+        The model; its ``x0`` (zero if ``None``) starts the simulation.
+    signals : TimeSignals
+        A record with the model's input columns, at the model's sample time.
+    estimate_x0 : bool
+        Estimate the initial state on this record; its measured outputs (the model's output
+        names) must then be present.
+    source : str
+        Where the record comes from (its file name), for messages.
+
+    Returns
+    -------
+    TimeSignals
+        The simulated outputs on the record's time (s), in the model's output units.
     """
     u, _ = _model_data(stored, signals, source)
     x0 = stored.x0
     if estimate_x0:
         from fusevib.identification.initial_state import estimate_initial_state
 
-        y = columns(signals, stored.model.output_names, "--estimate-x0 (outputs)", source)
+        y = columns(signals, stored.model.output_names, "estimate_x0 (outputs)", source)
         x0 = estimate_initial_state(stored.model, u, y)
-    y_hat, _ = simulate_model(stored.model, u, x0)
+    y_hat, _ = discrete_response(stored.model, u, x0)
     return TimeSignals(
         time=signals.time,
         values=y_hat,
@@ -197,6 +265,5 @@ __all__ = [
     "columns",
     "compare_signals",
     "identify_signals",
-    "parse_names",
     "predict_signals",
 ]

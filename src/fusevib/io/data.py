@@ -35,7 +35,6 @@ TIME = "time"
 def read_signals(
     path: str | os.PathLike[str],
     *,
-    name: str = "DATA",
     require_time: bool = True,
     require_uniform: bool = True,
 ) -> TimeSignals:
@@ -44,27 +43,30 @@ def read_signals(
     Parameters
     ----------
     path : path-like
-        File to read.
-    name : str
-        How the file is called in error messages (the CLI argument's name).
+        File to read; error messages name it (``data.csv: ...``).
     require_time : bool
         The file must have a ``time`` column (s). Without one, time is the sample index.
     require_uniform : bool
         The time steps must be uniform (see the module docstring).
+
+    Returns
+    -------
+    TimeSignals
+        Time (s), shape (n_samples,), and the other columns, shape (n_samples, n_channels).
     """
     source = Path(path)
     if not source.is_file():
-        raise ValidationError(f"{name}: file {str(source)!r} does not exist")
+        raise ValidationError(f"file {str(source)!r} does not exist")
     suffix = source.suffix.lower()
     if suffix == ".csv":
-        columns, names, units = _read_csv(source, name)
+        columns, names, units = _read_csv(source)
     elif suffix in (".nc", ".cdf", ".netcdf"):
-        columns, names, units = _read_netcdf(source, name)
+        columns, names, units = _read_netcdf(source)
     elif suffix == ".mat":
-        columns, names, units = _read_mat(source, name)
+        columns, names, units = _read_mat(source)
     else:
-        raise ValidationError(f"{name}: expected a .csv, .nc or .mat file, got {source.name!r}")
-    return _assemble(columns, names, units, source, name, require_time, require_uniform)
+        raise ValidationError(f"expected a .csv, .nc or .mat file, got {source.name!r}")
+    return _assemble(columns, names, units, source, require_time, require_uniform)
 
 
 def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
@@ -90,20 +92,20 @@ def _parse_fast(body: str, n_columns: int) -> FloatArray | None:
     return values
 
 
-def _read_csv(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]]:
+def _read_csv(source: Path) -> tuple[FloatArray, list[str], list[str]]:
     with source.open(encoding="utf-8") as handle:
         header_line = handle.readline()
         body = handle.read()
     names = [field.strip().strip('"') for field in header_line.strip().split(",")]
     if not header_line.strip() or any(not n for n in names):
-        raise ValidationError(f"{name}: {source.name}: expected a header row of column names")
+        raise ValidationError(f"{source.name}: expected a header row of column names")
     try:
         float(names[0])
     except ValueError:
         pass
     else:
         raise ValidationError(
-            f"{name}: {source.name}: the first row holds numbers; expected a header row of names"
+            f"{source.name}: the first row holds numbers; expected a header row of names"
         )
     fast = _parse_fast(body, len(names))
     if fast is not None:
@@ -113,29 +115,28 @@ def _read_csv(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]
             warnings.simplefilter("ignore", UserWarning)
             values = np.loadtxt(source, delimiter=",", skiprows=1, ndmin=2, dtype=float)
     except ValueError as exc:
-        raise ValidationError(f"{name}: {source.name}: {exc}") from None
+        raise ValidationError(f"{source.name}: {exc}") from None
     if values.shape[0] == 0:
-        raise ValidationError(f"{name}: {source.name}: no data rows after the header")
+        raise ValidationError(f"{source.name}: no data rows after the header")
     if values.shape[1] != len(names):
         raise ValidationError(
-            f"{name}: {source.name}: expected {len(names)} columns like the header, "
-            f"got {values.shape[1]}"
+            f"{source.name}: expected {len(names)} columns like the header, got {values.shape[1]}"
         )
     return values, names, [""] * len(names)
 
 
-def _read_netcdf(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]]:
+def _read_netcdf(source: Path) -> tuple[FloatArray, list[str], list[str]]:
     import scipy.io
 
     with source.open("rb") as handle:
         magic = handle.read(4)
     if magic.startswith(b"\x89HDF"):
         raise ValidationError(
-            f"{name}: {source.name} is NetCDF-4 (HDF5); fusevib reads NetCDF-3 files. Save it "
+            f"{source.name} is NetCDF-4 (HDF5); fusevib reads NetCDF-3 files. Save it "
             "with format='NETCDF3_64BIT' (xarray: ds.to_netcdf(path, format='NETCDF3_64BIT'))"
         )
     if not magic.startswith(b"CDF"):
-        raise ValidationError(f"{name}: {source.name} is not a NetCDF file")
+        raise ValidationError(f"{source.name} is not a NetCDF file")
     try:
         with scipy.io.netcdf_file(source, "r", mmap=False) as nc:
             variables = {
@@ -144,17 +145,17 @@ def _read_netcdf(source: Path, name: str) -> tuple[FloatArray, list[str], list[s
                 if var.data.ndim == 1 and np.issubdtype(var.data.dtype, np.number)
             }
     except (OSError, ValueError, TypeError) as exc:
-        raise ValidationError(f"{name}: {source.name}: cannot read NetCDF: {exc}") from None
-    return _columns_from_variables(variables, source, name)
+        raise ValidationError(f"{source.name}: cannot read NetCDF: {exc}") from None
+    return _columns_from_variables(variables, source)
 
 
-def _read_mat(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]]:
+def _read_mat(source: Path) -> tuple[FloatArray, list[str], list[str]]:
     import scipy.io
 
     try:
         content = scipy.io.loadmat(source, squeeze_me=True)
     except (OSError, ValueError, NotImplementedError) as exc:
-        raise ValidationError(f"{name}: {source.name}: cannot read MATLAB file: {exc}") from None
+        raise ValidationError(f"{source.name}: cannot read MATLAB file: {exc}") from None
     variables = {
         key: (np.asarray(value, dtype=float).reshape(-1), "")
         for key, value in content.items()
@@ -163,7 +164,7 @@ def _read_mat(source: Path, name: str) -> tuple[FloatArray, list[str], list[str]
         and np.issubdtype(value.dtype, np.number)
         and value.ndim == 1
     }
-    return _columns_from_variables(variables, source, name)
+    return _columns_from_variables(variables, source)
 
 
 def _decode(value: object) -> str:
@@ -171,10 +172,10 @@ def _decode(value: object) -> str:
 
 
 def _columns_from_variables(
-    variables: dict[str, tuple[FloatArray, str]], source: Path, name: str
+    variables: dict[str, tuple[FloatArray, str]], source: Path
 ) -> tuple[FloatArray, list[str], list[str]]:
     if not variables:
-        raise ValidationError(f"{name}: {source.name}: no 1-D numeric variables found")
+        raise ValidationError(f"{source.name}: no 1-D numeric variables found")
     length = len(variables[TIME][0]) if TIME in variables else None
     names = [TIME] if TIME in variables else []
     names += [key for key in variables if key != TIME]
@@ -190,20 +191,17 @@ def _assemble(
     names: list[str],
     units: list[str],
     source: Path,
-    name: str,
     require_time: bool,
     require_uniform: bool,
 ) -> TimeSignals:
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
-        raise ValidationError(
-            f"{name}: {source.name}: repeated column names: {', '.join(duplicates)}"
-        )
+        raise ValidationError(f"{source.name}: repeated column names: {', '.join(duplicates)}")
     bad = ~np.isfinite(columns)
     if bad.any():
         row, col = (int(v) for v in np.argwhere(bad)[0])
         raise ValidationError(
-            f"{name}: {source.name}: column {names[col]!r} has a NaN or infinite value "
+            f"{source.name}: column {names[col]!r} has a NaN or infinite value "
             f"at data row {row + 1}"
         )
     if TIME in names:
@@ -213,7 +211,7 @@ def _assemble(
         units = units[:t_col] + units[t_col + 1 :]
         names = names[:t_col] + names[t_col + 1 :]
     elif require_time:
-        raise ValidationError(f"{name}: {source.name}: expected a 'time' column (s)")
+        raise ValidationError(f"{source.name}: expected a 'time' column (s)")
     else:
         time = np.arange(columns.shape[0], dtype=float)
         values = columns
@@ -221,17 +219,17 @@ def _assemble(
     if steps.size and np.any(steps <= 0.0):
         row = int(np.flatnonzero(steps <= 0.0)[0]) + 1
         raise ValidationError(
-            f"{name}: {source.name}: time must increase, but time[{row}] = {time[row]} "
+            f"{source.name}: time must increase, but time[{row}] = {time[row]} "
             f"follows time[{row - 1}] = {time[row - 1]}"
         )
     if require_uniform:
         if time.size < 2:
-            raise ValidationError(f"{name}: {source.name}: expected at least 2 samples")
+            raise ValidationError(f"{source.name}: expected at least 2 samples")
         dt = (time[-1] - time[0]) / (time.size - 1)
         worst = int(np.argmax(np.abs(steps - dt)))
         if abs(steps[worst] - dt) > READ_UNIFORM_RTOL * dt:
             raise ValidationError(
-                f"{name}: {source.name}: time steps are not uniform: step {worst + 1} is "
+                f"{source.name}: time steps are not uniform: step {worst + 1} is "
                 f"{steps[worst]:.6g} s, the mean step is {dt:.6g} s"
             )
         time = time[0] + dt * np.arange(time.size)

@@ -89,7 +89,7 @@ def write_model(path: str | os.PathLike[str], stored: StoredModel) -> None:
     elif suffix == ".mat":
         atomic_write_bytes(target, _mat_bytes(stored))
     else:
-        raise ValidationError(f"out: expected a .json or .mat file name, got {target.name!r}")
+        raise ValidationError(f"path: expected a .json or .mat file name, got {target.name!r}")
 
 
 def _mat_bytes(stored: StoredModel) -> bytes:
@@ -117,19 +117,30 @@ def _mat_bytes(stored: StoredModel) -> bytes:
     return buffer.getvalue()
 
 
-def read_model(path: str | os.PathLike[str], *, name: str = "MODEL") -> StoredModel:
-    """Read a model written by :func:`write_model` (JSON or ``.mat``)."""
+def read_model(path: str | os.PathLike[str]) -> StoredModel:
+    """Read a model written by :func:`write_model` (JSON or ``.mat``).
+
+    Parameters
+    ----------
+    path : path-like
+        The file; error messages name it (``model.json: missing key 'A'``).
+
+    Returns
+    -------
+    StoredModel
+        The model, its initial state (or ``None``) and its provenance.
+    """
     source = Path(path)
     if not source.is_file():
-        raise ValidationError(f"{name}: file {str(source)!r} does not exist")
+        raise ValidationError(f"file {str(source)!r} does not exist")
     if source.suffix.lower() == ".mat":
-        content = _read_mat_model(source, name)
+        content = _read_mat_model(source)
     else:
         try:
             content = json.loads(source.read_text(encoding="utf-8"))
         except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise ValidationError(f"{name}: {source.name} is not valid JSON: {exc}") from None
-    return model_from_dict(content, f"{name}: {source.name}")
+            raise ValidationError(f"{source.name} is not valid JSON: {exc}") from None
+    return model_from_dict(content, source.name)
 
 
 def model_from_dict(content: Any, where: str = "model") -> StoredModel:
@@ -163,13 +174,13 @@ def model_from_dict(content: Any, where: str = "model") -> StoredModel:
     return StoredModel(model=model, x0=start, provenance=dict(provenance))
 
 
-def _read_mat_model(source: Path, name: str) -> dict[str, Any]:
+def _read_mat_model(source: Path) -> dict[str, Any]:
     import scipy.io
 
     try:
         raw = scipy.io.loadmat(source, squeeze_me=False)
     except (OSError, ValueError, NotImplementedError) as exc:
-        raise ValidationError(f"{name}: {source.name}: cannot read MATLAB file: {exc}") from None
+        raise ValidationError(f"{source.name}: cannot read MATLAB file: {exc}") from None
 
     def names(key: str) -> list[str]:
         value = raw.get(key)
