@@ -35,9 +35,10 @@ import scipy.signal
 from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, simulate, simulate_many
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS
 from fusevib.core.structural import dense
 from fusevib.io.aircraft_file import default_aircraft
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft, vertical_force_loads
+from fusevib.structure.fe.aircraft_model import build_aircraft, vertical_force_loads
 
 N_MODES, DURATION_S, DT_S = 40, 20.0, 1e-3
 
@@ -53,7 +54,7 @@ def aircraft_system(n_elements: int = 30) -> object:
         aircraft.structural,
         modes,
         [],
-        list(FUSELAGE_DOFS),
+        list(FUSELAGE_FE_LABELS),
         damping_ratio=config.damping_ratio,
         load_vectors=loads,
         input_names=names,

@@ -7,10 +7,11 @@ import scipy.sparse.linalg
 from fusevib.analysis.modal import modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize
-from fusevib.identification.simulation import simulate_model
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS
+from fusevib.identification.simulation import discrete_response
 from fusevib.io.aircraft_file import default_aircraft
 from fusevib.structure.aircraft import SupportKind
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, build_aircraft
+from fusevib.structure.fe.aircraft_model import build_aircraft
 
 
 @pytest.fixture(scope="module")
@@ -46,11 +47,11 @@ def test_static_gain_tends_to_the_direct_solution(elastic: object) -> None:
 def test_fuselage_moves_in_six_dof_under_asymmetric_wing_loads(elastic: object) -> None:
     model = elastic.structural  # type: ignore[attr-defined]
     system = modal_state_space(
-        model, modal_analysis(model, n_modes=30), ["R15.uz", "L30.uz"], list(FUSELAGE_DOFS)
+        model, modal_analysis(model, n_modes=30), ["R15.uz", "L30.uz"], list(FUSELAGE_FE_LABELS)
     )
     discrete = discretize(system.replace(dt=None), 2e-3, Hold.ZOH)
     forces = np.tile([-10.0, -20.0], (2500, 1))  # unequal steps on the two wings (thesis Ch. 3)
-    y, _ = simulate_model(discrete, forces)
+    y, _ = discrete_response(discrete, forces)
     assert y.shape == (2500, 6)
     final = np.abs(y[-500:]).mean(axis=0)
     assert final[2] > 0.0  # heave

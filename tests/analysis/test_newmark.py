@@ -17,10 +17,10 @@ from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.newmark import newmark
 from fusevib.analysis.transient import Hold, discretize
 from fusevib.core.exceptions import ValidationError
-from fusevib.identification.simulation import simulate_model
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS
+from fusevib.identification.simulation import discrete_response
 from fusevib.io.aircraft_file import default_aircraft
 from fusevib.structure.fe.aircraft_model import (
-    FUSELAGE_DOFS,
     build_aircraft,
     vertical_force_loads,
 )
@@ -37,7 +37,7 @@ def aircraft_case() -> dict[str, object]:
     MX = model.M @ X
     C = MX @ np.diag(2 * 0.05 * omega) @ MX.T
     loads, _ = vertical_force_loads(aircraft, (6, 12, 18, 24, 30), 0.1625)
-    outputs = [*FUSELAGE_DOFS, "R30.uz", "L30.uz"]
+    outputs = [*FUSELAGE_FE_LABELS, "R30.uz", "L30.uz"]
     rows = [model.dof_labels.index(d) for d in outputs]
     return {"aircraft": aircraft, "modes": modes, "C": C, "loads": loads, "rows": rows}
 
@@ -51,7 +51,7 @@ def _modal_step(case: dict[str, object], n_modes: int, dt: float) -> np.ndarray:
     system = modal_state_space(model, modes, [], labels, load_vectors=case["loads"])  # type: ignore[arg-type]
     n = round(DURATION_S / dt) + 1
     u = np.tile([-10.0] * 5 + [-20.0] * 5, (n, 1))
-    return simulate_model(discretize(system, dt, Hold.ZOH), u)[0]
+    return discrete_response(discretize(system, dt, Hold.ZOH), u)[0]
 
 
 def _newmark_step(case: dict[str, object], dt: float) -> np.ndarray:
@@ -84,7 +84,7 @@ def test_forty_modes_match_the_full_model_on_the_fuselage(aircraft_case: dict[st
     dt = 2.5e-4
     truncated = _modal_step(aircraft_case, 40, dt)
     direct = _newmark_step(aircraft_case, dt)
-    fuselage = [FUSELAGE_DOFS.index(d) for d in ("F.uz", "F.rx", "F.ry")]
+    fuselage = [FUSELAGE_FE_LABELS.index(d) for d in ("F.uz", "F.rx", "F.ry")]
     peak = np.max(np.abs(direct[:, fuselage]), axis=0)
     error = np.max(np.abs(truncated[:, fuselage] - direct[:, fuselage]), axis=0) / peak
     assert np.all(error < 1e-2)
@@ -117,7 +117,7 @@ def test_rayleigh_damped_aircraft_model_matches_newmark_with_alpha_m_plus_beta_k
     dt = 5e-4
     t = np.arange(0.0, DURATION_S + dt / 2, dt)
     u = case_forces(AircraftLoadCase.VALIDATION_STEP, t)
-    modal = simulate_model(discretize(system, dt, Hold.ZOH), u)[0]
+    modal = discrete_response(discretize(system, dt, Hold.ZOH), u)[0]
     loads, _ = vertical_force_loads(aircraft, (6, 12, 18, 24, 30), 0.25 * config.wing.chord)
     C = 0.8 * model.M + 2.0e-4 * model.K
     x = newmark(model.M, C, model.K, loads, u, dt)

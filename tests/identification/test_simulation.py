@@ -4,7 +4,7 @@ import scipy.signal
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.identification.simulation import predict_model, propagate, simulate_model
+from fusevib.identification.simulation import discrete_response, predict_model, propagate
 
 from .conftest import random_modal_system
 
@@ -19,7 +19,7 @@ def test_simulation_matches_scipy_dlsim(rng: np.random.Generator) -> None:
     model = _model(rng)
     u = rng.standard_normal((3000, 2))
     x0 = rng.standard_normal(6)
-    y, x = simulate_model(model, u, x0)
+    y, x = discrete_response(model, u, x0)
     _, y_ref, x_ref = scipy.signal.dlsim((model.A, model.B, model.C, model.D, 0.5), u, x0=x0)
     assert np.allclose(y, y_ref, rtol=0, atol=1e-11 * np.abs(y_ref).max())
     assert np.allclose(x, x_ref, rtol=0, atol=1e-11 * np.abs(x_ref).max())
@@ -76,7 +76,7 @@ def test_k_step_prediction_matches_the_textbook_recursion(
 def test_prediction_without_k_is_simulation(rng: np.random.Generator) -> None:
     model = _model(rng, with_k=False)
     u = rng.standard_normal((200, 2))
-    y_sim, _ = simulate_model(model, u)
+    y_sim, _ = discrete_response(model, u)
     assert np.array_equal(predict_model(model, u, rng.standard_normal((200, 2)), 3), y_sim)
 
 
@@ -86,8 +86,8 @@ def test_errors_name_the_argument(rng: np.random.Generator) -> None:
     with pytest.raises(ValidationError, match="steps: expected an integer >= 1, got 0"):
         predict_model(model, u, u, 0)
     with pytest.raises(ValidationError, match=r"u: expected 2 channels .* \(is it transposed"):
-        simulate_model(model, u.T)
+        discrete_response(model, u.T)
     with pytest.raises(ValidationError, match="y: expected 50 samples like u, got 49"):
         predict_model(model, u, u[:49], 1)
     with pytest.raises(ValidationError, match="expected a discrete-time model"):
-        simulate_model(model.replace(dt=None), u)
+        discrete_response(model.replace(dt=None), u)

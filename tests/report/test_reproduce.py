@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import dataclasses
 import io
 import json
 import re
@@ -55,11 +56,17 @@ def test_metrics_are_byte_identical_between_runs(report, tmp_path):
     assert (again / "metrics.json").read_bytes() == (report / "metrics.json").read_bytes()
 
 
+def break_first_chapter(monkeypatch, run) -> None:
+    """Replace the first chapter's run function in the report's table of chapters."""
+    first, *rest = reproduce.CHAPTERS
+    monkeypatch.setattr(reproduce, "CHAPTERS", (dataclasses.replace(first, run=run), *rest))
+
+
 def test_failing_stage_leaves_nothing_and_exits_1(tmp_path, monkeypatch, capsys):
     def broken(*args, **kwargs):
         raise ArithmeticError("boom")
 
-    monkeypatch.setattr(reproduce, "run_chapter2", broken)
+    break_first_chapter(monkeypatch, broken)
     out = tmp_path / "rep"
     assert main(["reproduce", "--quick", "--out", str(out)]) == 1
     err = capsys.readouterr().err
@@ -74,7 +81,7 @@ def test_existing_report_is_kept_when_a_rerun_fails(tmp_path, monkeypatch):
     out = tmp_path / "rep"
     out.mkdir()
     (out / "metrics.json").write_text("{}")
-    monkeypatch.setattr(reproduce, "run_chapter2", lambda *a, **k: 1 / 0)
+    break_first_chapter(monkeypatch, lambda *a, **k: 1 / 0)
     assert main(["reproduce", "--quick", "--out", str(out)]) == 1
     assert (out / "metrics.json").read_text() == "{}"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]

@@ -33,10 +33,10 @@ from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS, FuselageDOF
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import FloatArray, as_vector, readonly
 from fusevib.structure.fe.aircraft_model import (
-    FUSELAGE_DOFS,
     AircraftModel,
     vertical_force_loads,
 )
@@ -161,7 +161,7 @@ def aircraft_state_space(
     loads, names = vertical_force_loads(model, nodes, offset)
     computed = modal_analysis(structural, n_modes=n_modes) if modes is None else modes
     excited = _excited(computed, loads)
-    fuselage = [d for d in FUSELAGE_DOFS if d in structural.dof_labels]
+    fuselage = [d for d in FUSELAGE_FE_LABELS if d in structural.dof_labels]
     wing = [f"{side}{k}.uz" for side in ("R", "L") for k in nodes]
     return modal_state_space(
         structural,
@@ -232,7 +232,7 @@ def static_response(model: AircraftModel, force: FloatArray) -> FloatArray:
     """
     structural = model.structural
     load = as_vector(force, "force", length=structural.n_dof)
-    keep = np.array([label != "F.ux" for label in structural.dof_labels])
+    keep = np.array([label != FuselageDOF.X.fe_label for label in structural.dof_labels])
     if not keep.all() and load[~keep].any():
         raise ValidationError(
             "force: a fore-aft load on the unrestrained fuselage has no static answer"

@@ -37,6 +37,7 @@ from fusevib.analysis.aircraft_response import (
 from fusevib.analysis.frequency import frf_state_space
 from fusevib.analysis.modal import ModalResult, modal_analysis
 from fusevib.analysis.transient import Hold, discretize
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS, FuselageDOF
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import discrete_response
@@ -45,15 +46,15 @@ from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter_result import ChapterResult
 from fusevib.structure.fe.aircraft_model import (
-    FUSELAGE_DOFS,
     AircraftModel,
     build_aircraft,
     describe_modes,
 )
 from fusevib.structure.fe.wing_fields import WingSide, wing_field
 
-EXCITED = ("F.uz", "F.rx", "F.ry")
-NOT_EXCITED = ("F.ux", "F.uy", "F.rz")
+EXCITED_DOFS = (FuselageDOF.Z, FuselageDOF.RX, FuselageDOF.RY)
+EXCITED = tuple(d.fe_label for d in EXCITED_DOFS)
+NOT_EXCITED = tuple(d.fe_label for d in (FuselageDOF.X, FuselageDOF.Y, FuselageDOF.RZ))
 DT_S = 1e-3
 DURATION_S = 5.0
 N_MODES = 40
@@ -115,7 +116,7 @@ def run_chapter3(
         for case in AircraftLoadCase
     }
     responses = {name: discrete_response(disc, u)[0][:, :6] for name, (_, u, disc) in cases.items()}
-    out_index = [FUSELAGE_DOFS.index(d) for d in EXCITED]
+    out_index = [FUSELAGE_FE_LABELS.index(d) for d in EXCITED]
     step, validation = CASES[AircraftLoadCase.STEP], CASES[AircraftLoadCase.VALIDATION_STEP]
     for name, stem in ((step.label, "ch3_step"), (CASES[AircraftLoadCase.SINE].label, "ch3_sine")):
         y = responses[name]
@@ -137,7 +138,7 @@ def run_chapter3(
         )
         write_columns_csv(
             figures_dir / f"{stem}.csv",
-            ["time_s", *[d.replace("F.", "") for d in FUSELAGE_DOFS]],
+            ["time_s", *[d.replace("F.", "") for d in FUSELAGE_FE_LABELS]],
             np.column_stack([t, y]),
         )
     # FRF: FRF_FORCE_PER_WING_N on each wing, spread over its points.
@@ -150,8 +151,8 @@ def run_chapter3(
     fig = plots.bode(
         freqs,
         [
-            ("heave z (m/N)", H[:, FUSELAGE_DOFS.index("F.uz")], "-"),
-            ("pitch ry (rad/N)", H[:, FUSELAGE_DOFS.index("F.ry")], "--"),
+            ("heave z (m/N)", H[:, FUSELAGE_FE_LABELS.index(FuselageDOF.Z.fe_label)], "-"),
+            ("pitch ry (rad/N)", H[:, FUSELAGE_FE_LABELS.index(FuselageDOF.RY.fe_label)], "--"),
         ],
         title=f"Fuselage response to {FRF_FORCE_PER_WING_N:g} N on each wing",
         unit="per N",
@@ -169,10 +170,10 @@ def run_chapter3(
         np.column_stack(
             [
                 freqs,
-                np.abs(H[:, FUSELAGE_DOFS.index("F.uz")]),
-                np.degrees(np.angle(H[:, FUSELAGE_DOFS.index("F.uz")])),
-                np.abs(H[:, FUSELAGE_DOFS.index("F.ry")]),
-                np.degrees(np.angle(H[:, FUSELAGE_DOFS.index("F.ry")])),
+                np.abs(H[:, FUSELAGE_FE_LABELS.index(FuselageDOF.Z.fe_label)]),
+                np.degrees(np.angle(H[:, FUSELAGE_FE_LABELS.index(FuselageDOF.Z.fe_label)])),
+                np.abs(H[:, FUSELAGE_FE_LABELS.index(FuselageDOF.RY.fe_label)]),
+                np.degrees(np.angle(H[:, FUSELAGE_FE_LABELS.index(FuselageDOF.RY.fe_label)])),
             ]
         ),
     )
@@ -187,7 +188,7 @@ def run_chapter3(
         y_train + noise,
         dt=DT_S,
         input_names=input_names,
-        output_names=[d.replace("F.", "").replace("u", "") for d in EXCITED],
+        output_names=[d.value for d in EXCITED_DOFS],
         input_units=["N"] * 10,
         output_units=["m", "rad", "rad"],
     )
@@ -247,7 +248,7 @@ def run_chapter3(
     )
     untouched, excited = (
         float(max(np.max(np.abs(r[:, index])) for r in responses.values()))
-        for index in ([FUSELAGE_DOFS.index(d) for d in NOT_EXCITED], out_index)
+        for index in ([FUSELAGE_FE_LABELS.index(d) for d in NOT_EXCITED], out_index)
     )
     result.metrics = {
         "n_dof": model.n_dof,
@@ -260,7 +261,8 @@ def run_chapter3(
             "chordwise_offset_m": 0.25 * config.wing.chord,
         },
         "steady_state_step": {
-            d: float(responses[step.label][-1, FUSELAGE_DOFS.index(d)]) for d in FUSELAGE_DOFS
+            d: float(responses[step.label][-1, FUSELAGE_FE_LABELS.index(d)])
+            for d in FUSELAGE_FE_LABELS
         },
         "identification": {
             "order": estimator.order_,

@@ -35,6 +35,7 @@ from fusevib.core.signals import TimeSignals
 from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.subspace import StabilityWarning
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.loads.aero import SPANWISE_GUST_CHANNELS
 from fusevib.loads.disturbance import Turbulence
@@ -48,7 +49,6 @@ from fusevib.report.chapter_result import ChapterResult
 from fusevib.scenario import Flight, FlightRecord
 from fusevib.sensing.electronics import MeasurementChain
 from fusevib.sensing.reconstruction import Boundary, reconstruct
-from fusevib.structure.aircraft import default_aircraft
 
 AIRSPEED_M_S, ALTITUDE_M, DT_S = 25.0, 100.0, 0.005
 #: The charge amplifier's high-pass time constant (s) and the sensor noise (dB below the

@@ -264,18 +264,3 @@ class AircraftConfig:
         omega = np.asarray(omega_rad_s, dtype=float)
         zeta = self.damping_ratios(omega)
         return np.asarray(omega * np.sqrt(np.clip(1.0 - zeta**2, 0.0, None)))
-
-
-def default_aircraft() -> AircraftConfig:
-    """The thesis UAV; see :func:`fusevib.io.aircraft_file.default_aircraft`.
-
-    Returns
-    -------
-    AircraftConfig
-        The default aircraft description.
-    """
-    # TODO(move): the TOML reader lives in fusevib.io.aircraft_file. Remove this forwarder once
-    # src/fusevib/report/chapter5.py imports default_aircraft from there.
-    from fusevib.io.aircraft_file import default_aircraft as read_default
-
-    return read_default()

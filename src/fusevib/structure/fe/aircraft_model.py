@@ -31,13 +31,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS
 from fusevib.core.structural import StructuralModel
 from fusevib.structure.aircraft import AircraftConfig, SupportKind, WingStructure
 from fusevib.structure.fe.beams import DOF, beam_mesh
 from fusevib.structure.fe.plates import plate_mesh
 
 DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
-FUSELAGE_DOFS = tuple(f"F.{d}" for d in DOF_NAMES)
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,7 +128,7 @@ def build_aircraft(config: AircraftConfig) -> AircraftModel:
     rows: list[int] = []
     cols: list[int] = []
     vals: list[float] = []
-    labels = list(FUSELAGE_DOFS)
+    labels = list(FUSELAGE_FE_LABELS)
     positions: dict[str, np.ndarray] = {}
     base_full = 0
     for mesh in meshes:
@@ -224,7 +224,7 @@ def rigid_body_modes(model: AircraftModel) -> np.ndarray:
     value of fuselage DOF ``d`` (empty when the fuselage is fixed).
     """
     labels = model.structural.dof_labels
-    if labels[0] != FUSELAGE_DOFS[0]:
+    if labels[0] != FUSELAGE_FE_LABELS[0]:
         return np.zeros((len(labels), 0))
     R = np.zeros((len(labels), DOF))
     for i, label in enumerate(labels):

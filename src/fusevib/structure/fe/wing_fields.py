@@ -34,9 +34,10 @@ import enum
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.fuselage import FUSELAGE_FE_LABELS, FuselageDOF
 from fusevib.core.validation import ArrayInput, FloatArray, as_vector
 from fusevib.structure.aircraft import WingStructure
-from fusevib.structure.fe.aircraft_model import FUSELAGE_DOFS, AircraftModel, _rigid_link
+from fusevib.structure.fe.aircraft_model import AircraftModel, _rigid_link
 
 
 class WingSide(enum.Enum):
@@ -111,11 +112,11 @@ def _node_rows(
     sign = 1.0 if side is WingSide.RIGHT else -1.0
     w = np.zeros((len(line) + 1, len(labels)))
     slope = np.zeros((len(line) + 1, len(labels)))
-    if "F.uz" in index:  # the root follows the fuselage (absent when it is clamped)
+    if FuselageDOF.Z.fe_label in index:  # the root follows the fuselage (absent when it is clamped)
         first = model.node_positions[line[0]]
         root = np.array([first[0], sign * 0.5 * model.config.fuselage.width, first[2]])
         link = _rigid_link(root)
-        fuselage = [index[d] for d in FUSELAGE_DOFS]
+        fuselage = [index[d] for d in FUSELAGE_FE_LABELS]
         w[0, fuselage] = link[2]
         slope[0, fuselage] = sign * link[3]
     for k, node in enumerate(line, start=1):
