@@ -54,3 +54,13 @@ def test_the_turbulence_example_is_twelve_lines_and_two_imports():
 def test_code_lines_counts_statements_not_comments():
     source = '"""Doc\n\nstring."""\n\nimport a  # note\n# only a comment\nx = (1,\n     2)\n'
     assert code_lines(source) == {5, 7, 8}
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/api.md"])
+def test_the_pages_show_the_turbulence_example_as_it_is(page: str):
+    """The first Python block of the README and of the API page is the example, verbatim."""
+    source = (EXAMPLES_DIR / "predict_in_turbulence.py").read_text(encoding="utf-8")
+    code = source[source.index('"""', 3) + 3 :].strip() + "\n"
+    text = (EXAMPLES_DIR.parent / page).read_text(encoding="utf-8")
+    block = text.split("```python\n", 1)[1].split("```", 1)[0]
+    assert block == code
