@@ -1,5 +1,7 @@
-"""The estimator contract shared by :class:`~fusevib.identification.SubspaceID` and
-:class:`~fusevib.prediction.FuselagePredictor`, as scikit-learn's ``sklearn/base.py`` states it.
+"""The estimator contract, as scikit-learn's ``sklearn/base.py`` states it.
+
+Shared by :class:`~fusevib.identification.SubspaceID` and
+:class:`~fusevib.prediction.FuselagePredictor`.
 
 - ``__init__`` takes keyword-only parameters and only stores them, under the same names;
 - :meth:`BaseEstimator.get_params` reads the parameter names from that signature
@@ -29,7 +31,7 @@ class BaseEstimator:
 
     @classmethod
     def _param_names(cls) -> list[str]:
-        """The constructor's parameter names, sorted (they must be keyword-only)."""
+        """Return the constructor's parameter names, sorted (they must be keyword-only)."""
         signature = inspect.signature(cls.__init__)
         names = []
         for parameter in signature.parameters.values():
@@ -48,7 +50,7 @@ class BaseEstimator:
         return {name: parameters[name].default for name in cls._param_names()}
 
     def get_params(self, deep: bool = True) -> dict[str, Any]:
-        """The estimator's parameters, by name.
+        """Return the estimator's parameters, by name.
 
         Parameters
         ----------
@@ -105,6 +107,7 @@ class BaseEstimator:
         return self
 
     def __repr__(self) -> str:
+        """Show the class name and only the parameters that differ from their defaults."""
         defaults = self._defaults()
         changed = [
             f"{name}={_short(value)}"
@@ -132,7 +135,7 @@ def _same(value: Any, default: Any) -> bool:
 
 
 def clone(estimator: BaseEstimator) -> BaseEstimator:
-    """An unfitted copy of ``estimator``: the same parameters, a wrapped estimator cloned too.
+    """Return an unfitted copy of ``estimator``: the same parameters, a wrapped estimator cloned too.
 
     Parameters
     ----------
@@ -156,7 +159,7 @@ def clone(estimator: BaseEstimator) -> BaseEstimator:
 
 
 def is_fitted(estimator: object) -> bool:
-    """True when ``fit`` has run: the estimator has a learned attribute (name ending in ``_``)."""
+    """Return True when ``fit`` has run: the estimator has a learned attribute (name ending in ``_``)."""
     return any(name.endswith("_") and not name.startswith("__") for name in vars(estimator))
 
 

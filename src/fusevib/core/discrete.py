@@ -22,7 +22,7 @@ def _discrete(model: StateSpaceModel) -> None:
 def discrete_response(
     model: StateSpaceModel, u: ArrayInput, x0: ArrayInput | None = None
 ) -> tuple[FloatArray, FloatArray]:
-    """The fast kernel: outputs and states of a discrete-time model (innovations set to zero).
+    """Compute the outputs and states of a discrete-time model, fast (innovations set to zero).
 
     The library's loops (identification, refinement, prediction) call this directly on arrays;
     users simulate with :func:`fusevib.simulate`, which calls it for a discrete model and

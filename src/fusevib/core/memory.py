@@ -23,12 +23,12 @@ _POWERS = {"": 0, "K": 1, "M": 2, "G": 3, "T": 4}
 
 
 def physical_memory_bytes() -> int:
-    """The machine's physical memory (bytes), from ``sysconf``."""
+    """Return the machine's physical memory (bytes), from ``sysconf``."""
     return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
 
 
 def memory_budget() -> int:
-    """The largest allocation (bytes) one step may plan: ``FUSEVIB_MAX_MEMORY`` or a share of RAM."""
+    """Return the largest allocation (bytes) one step may plan: ``FUSEVIB_MAX_MEMORY`` or a share of RAM."""
     text = os.environ.get(ENVIRONMENT)
     if text is None or not text.strip():
         return int(DEFAULT_FRACTION * physical_memory_bytes())

@@ -122,7 +122,7 @@ def first_order_scan(
 def filter_shared_parts(
     poles: ComplexArray, u: np.ndarray
 ) -> list[tuple[np.ndarray, np.ndarray | None]]:
-    """The same real signals through every pole: ``(Re xi_q, Im xi_q)`` per pole, each (N, c).
+    """Filter the same real signals through every pole: ``(Re xi_q, Im xi_q)`` per pole, each (N, c).
 
     ``xi_q[k+1] = poles_q xi_q[k] + u[k]``, ``xi_q[0] = 0``. Real signals through complex poles
     need only real matrix products (batched over blocks, so the result comes out time-first),
@@ -214,7 +214,7 @@ MODAL_CONDITION_LIMIT = 1e8
 
 
 def _modal_propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray) -> np.ndarray | None:
-    """The modal scan, or None when ``A``'s eigenvectors are too ill-conditioned to trust."""
+    """Return the modal scan, or None when ``A``'s eigenvectors are too ill-conditioned to trust."""
     eigenvalues, V = np.linalg.eig(A)
     if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
         return None
@@ -328,7 +328,7 @@ class _ModalPart:
         )
 
     def apply(self, records: list[np.ndarray], x0s: list[np.ndarray]) -> list[np.ndarray]:
-        """Outputs of each record (same length), all scanned together as extra channels."""
+        """Return the outputs of each record (same length), all scanned together as extra channels."""
         r = self.poles.size
         forcing = np.hstack(
             [u @ self.inputs.T.real + 1j * (u @ self.inputs.T.imag) for u in records]
@@ -374,13 +374,13 @@ class OutputPropagator:
         return cls(modal=modal, defective=tuple(groups), n_states=n, n_outputs=C.shape[0])
 
     def __call__(self, inputs: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
-        """Outputs (N, p) of one record of inputs (N, m) from ``x0`` (zero by default)."""
+        """Return the outputs (N, p) of one record of inputs (N, m) from ``x0`` (zero by default)."""
         return self.many([inputs], None if x0 is None else [x0])[0]
 
     def many(
         self, records: list[np.ndarray], x0s: list[np.ndarray] | None = None, *, chunk: int = 16
     ) -> list[np.ndarray]:
-        """Outputs of several records of inputs, each (N_k, m); those of equal length together."""
+        """Return the outputs of several records of inputs, each (N_k, m); those of equal length together."""
         starts = x0s if x0s is not None else [np.zeros(self.n_states)] * len(records)
         out: list[np.ndarray] = [np.zeros((u.shape[0], self.n_outputs)) for u in records]
         for A, G, C, g in self.defective:

@@ -43,6 +43,7 @@ class TimeSignals:
     units: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        """Check ``time`` (increasing, one per row of ``values``); store the arrays, default names and units."""
         time = as_vector(self.time, "time")
         values = as_signal_array(self.values, "values")
         if values.shape[0] != time.shape[0]:
@@ -92,11 +93,11 @@ class TimeSignals:
         return float((self.time[-1] - self.time[0]) / (self.n_samples - 1))
 
     def channel(self, name: str) -> FloatArray:
-        """Samples of the channel called ``name``, shape (n_samples,)."""
+        """Return the samples of the channel called ``name``, shape (n_samples,)."""
         return self.values[:, index_of(self.names, name, "channel")]
 
     def select(self, names: Sequence[str]) -> TimeSignals:
-        """A new :class:`TimeSignals` with the named channels, in that order."""
+        """Return a new :class:`TimeSignals` with the named channels, in that order."""
         idx = [index_of(self.names, name, "channel") for name in names]
         return TimeSignals(
             time=self.time,

@@ -73,6 +73,7 @@ class StateSpaceModel:
     output_units: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        """Check the shapes and ``dt``; store the matrices as arrays, default names and units."""
         A = as_matrix(self.A, "A")
         n = A.shape[0]
         if A.shape[1] != n:
@@ -141,7 +142,7 @@ class StateSpaceModel:
         return np.asarray(np.linalg.eigvals(self.A))
 
     def replace(self, **changes: Any) -> StateSpaceModel:
-        """A copy with some fields changed (validated again)."""
+        """Return a copy with some fields changed (validated again)."""
         fields = {
             name: getattr(self, name)
             for name in (
@@ -246,7 +247,7 @@ def _units(value: Any, count: int, name: str) -> tuple[str, ...]:
 
 
 def _python_control(method: str) -> Any:
-    """The python-control module, or an ImportError that says how to install it."""
+    """Import python-control, or raise an ImportError that says how to install it."""
     try:
         import control
     except ImportError:

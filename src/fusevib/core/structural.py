@@ -80,6 +80,7 @@ class StructuralModel:
     description: str = ""
 
     def __post_init__(self) -> None:
+        """Check the matrices (square, symmetric, positive masses), labels and units; store them."""
         M = as_square_operator(self.M, "M")
         n = M.shape[0]
         if n == 0:
@@ -130,7 +131,7 @@ class StructuralModel:
         return index_of(self.dof_labels, label, "dof")
 
     def with_damping(self, C: Any) -> StructuralModel:
-        """A copy of this model with damping matrix ``C`` (N s/m)."""
+        """Return a copy of this model with damping matrix ``C`` (N s/m)."""
         return StructuralModel(
             M=self.M,
             K=self.K,
