@@ -38,13 +38,12 @@ from fusevib.report.chapter4_studies import (
     step_through_the_chain,
 )
 from fusevib.report.chapter4_studies import WING_LOAD_N as FE_WING_LOAD_N
-from fusevib.report.chapter_result import ChapterResult
+from fusevib.report.chapter_result import ChapterResult, wing_thickness_m
 from fusevib.sensing.piezo import PatchLayout, patch_voltages
 from fusevib.sensing.reconstruction import Boundary, Method, ThesisCorrection, reconstruct
 
 WING_LOAD_N = 750.0  # thesis Ch. 4 wing case
 BEAM_LOAD_N = 5000.0  # thesis Table 9 case
-WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
 #: Patches on the cantilever wing and on the clamped-clamped beam (thesis Ch. 4).
 WING_PATCHES, BEAM_PATCHES = 30, 25
 #: Largest error of a rebuilt deflection, relative to the largest true deflection, that the
@@ -221,7 +220,7 @@ def run_chapter4(
         result,
         figures_dir,
         "ch4_wing_cantilever",
-        PatchLayout.uniform(0.0, L, WING_PATCHES, h_b=WING_SKIN_M),
+        PatchLayout.uniform(0.0, L, WING_PATCHES, h_b=wing_thickness_m(default_aircraft())),
         cantilever,
         Boundary.CANTILEVER,
         f"Wing, {L} m, {WING_PATCHES} patches, {WING_LOAD_N:.0f} N at the tip",

@@ -24,9 +24,10 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg
 
+from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
-from fusevib.report.chapter_result import ChapterResult
+from fusevib.report.chapter_result import ChapterResult, wing_thickness_m
 from fusevib.sensing.electronics import MeasurementChain
 from fusevib.sensing.mode_basis import ModeBasis
 from fusevib.sensing.piezo import PatchLayout, patch_voltages, wing_patch_voltages
@@ -38,7 +39,6 @@ PATCH_COUNTS = (5, 10, 15, 20, 25, 30, 40, 60)
 #: Most modes of the modal method's basis (the convergence study and the harmonic cantilever).
 MODAL_MODES = 10
 WING_LOAD_N = 750.0
-WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
 #: Harmonic cantilever: patches along it, beam elements per patch, the patch boundary the unit
 #: force acts at (counted from the root), the band (Hz) and the frequency of the shape (Hz).
 HARMONIC_PATCHES, ELEMENTS_PER_PATCH, FORCE_BOUNDARY = 25, 4, 3
@@ -67,7 +67,8 @@ class StaticCase:
 
 
 def _static_cases(EI: float) -> list[StaticCase]:
-    L, P, q = 1.651, 100.0, 100.0
+    wing = default_aircraft()
+    L, skin, P, q = wing.wing.semi_span, wing_thickness_m(wing), 100.0, 100.0
 
     def tip(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # Gere & Timoshenko
         return P * x**2 * (3 * L - x) / (6 * EI), P * x * (2 * L - x) / (2 * EI)
@@ -86,8 +87,8 @@ def _static_cases(EI: float) -> list[StaticCase]:
         return w, slope * np.where(x <= Lb / 2, 1.0, -1.0)
 
     return [
-        StaticCase("cantilever, tip load", L, Boundary.CANTILEVER, tip, WING_SKIN_M),
-        StaticCase("cantilever, uniform load", L, Boundary.CANTILEVER, uniform, WING_SKIN_M),
+        StaticCase("cantilever, tip load", L, Boundary.CANTILEVER, tip, skin),
+        StaticCase("cantilever, uniform load", L, Boundary.CANTILEVER, uniform, skin),
         StaticCase(
             "clamped-clamped, mid-span load", Lb, Boundary.CLAMPED_CLAMPED, clamped, STEEL_SIDE_M
         ),
@@ -285,7 +286,7 @@ def fe_wing_uniform_load(figures_dir: Path, result: ChapterResult) -> dict[str, 
     aircraft = build_aircraft(config)
     model = aircraft.structural
     n, L = config.wing.n_elements, config.wing.semi_span
-    layout = PatchLayout.uniform(0.0, L, n, h_b=WING_SKIN_M)
+    layout = PatchLayout.uniform(0.0, L, n, h_b=wing_thickness_m(config))
     x = layout.boundaries
     # 750 N spread uniformly over the right wing, upwards (consistent nodal loads).
     displacement = static_response(aircraft, uniform_wing_load(aircraft, "R", WING_LOAD_N))
@@ -352,8 +353,8 @@ def decay_caption(n_patches: int, decay_error: float) -> str:
 
 def step_through_the_chain(figures_dir: Path, result: ChapterResult) -> dict[str, float]:
     """A tip load applied at ``STEP_ON_S`` and held: ideal patch voltage vs the amplifier's."""
-    L, EI, P, n = 1.651, 960.0, STEP_LOAD_N, 30
-    layout = PatchLayout.uniform(0.0, L, n, h_b=WING_SKIN_M)
+    L, EI, P, n = default_aircraft().wing.semi_span, 960.0, STEP_LOAD_N, 30
+    layout = PatchLayout.uniform(0.0, L, n, h_b=wing_thickness_m(default_aircraft()))
     x = layout.boundaries
     dt, tau, t_on = 1e-3, STEP_TAU_S, STEP_ON_S
     t = np.arange(0.0, 5.0, dt)

@@ -29,14 +29,13 @@ from fusevib.analysis.aircraft_response import static_response
 from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
-from fusevib.report.chapter_result import ChapterResult
+from fusevib.report.chapter_result import ChapterResult, wing_thickness_m
 from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
 from fusevib.sensing.reconstruction import Boundary, reconstruct
 from fusevib.structure.aircraft import SupportKind
 from fusevib.structure.fe.aircraft_model import build_aircraft, uniform_wing_load
 from fusevib.structure.fe.wing_fields import WingQuantity, WingSide, wing_field
 
-WING_SKIN_M = 20.6961e-3  # thesis Appendix B: h_b
 CASES = (  # (metrics key, supports, right wing N, left wing N, figure stem)
     ("fixed_50n_75n", SupportKind.FIXED, 50.0, 75.0, "ch5_static_fixed"),
     ("elastic_50n_100n", SupportKind.ELASTIC, 50.0, 100.0, "ch5_static_elastic"),
@@ -59,7 +58,7 @@ def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict
         config = dataclasses.replace(base, supports=dataclasses.replace(base.supports, kind=kind))
         aircraft = build_aircraft(config)
         layout = PatchLayout.uniform(
-            0.0, config.wing.semi_span, config.wing.n_elements, h_b=WING_SKIN_M
+            0.0, config.wing.semi_span, config.wing.n_elements, h_b=wing_thickness_m(config)
         )
         x = layout.boundaries
         # Forces on the bottom faces, pushing up, as in the thesis.

@@ -6,7 +6,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from fusevib.core.exceptions import ValidationError
 from fusevib.report import plots
+from fusevib.structure.aircraft import AircraftConfig
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -41,3 +43,14 @@ def comparison_row(
         "relative_difference": relative,
         "note": note,
     }
+
+
+def wing_thickness_m(aircraft: AircraftConfig) -> float:
+    """The wing's solid-section thickness (m): the substrate ``h_b`` the patches sit on.
+
+    The thesis's 20.6961 mm (its Appendix B script), read from the aircraft description.
+    """
+    solid = aircraft.wing.solid
+    if solid is None:
+        raise ValidationError("aircraft: its wing has no solid section, so no thickness")
+    return solid.thickness
