@@ -25,7 +25,7 @@ class ContinuousMethod(enum.Enum):
 def to_continuous(
     model: StateSpaceModel, method: ContinuousMethod = ContinuousMethod.ZOH
 ) -> StateSpaceModel:
-    """The continuous-time model whose sampling gives ``model``.
+    """Return the continuous-time model whose sampling gives ``model``.
 
     ``ZOH`` inverts ``[[A, B], [0, I]] = expm([[Ac, Bc], [0, 0]] dt)`` with the principal matrix
     logarithm: it needs no pole of ``A`` on the negative real axis (poles there have no real

@@ -1,7 +1,7 @@
 """``SubspaceID``: the subspace identification engine behind a scikit-learn-style estimator.
 
-Example
--------
+Examples
+--------
 >>> est = SubspaceID(order="auto", method=SubspaceMethod.MOESP).fit(u, y, dt=1e-3)  # doctest: +SKIP
 >>> est.model_.poles(), est.singular_values_                                        # doctest: +SKIP
 """
@@ -333,7 +333,7 @@ class SubspaceID(BaseEstimator):
         return self.model_
 
     def predict(self, u: ArrayInput, *, x0: ArrayInput | None = None) -> FloatArray:
-        """Simulated outputs for inputs ``u`` (n_samples, n_inputs), from ``x0`` (default 0)."""
+        """Simulate the outputs for inputs ``u`` (n_samples, n_inputs), from ``x0`` (default 0)."""
         y_hat, _ = discrete_response(self._fitted(), u, x0)
         return y_hat
 

@@ -36,18 +36,22 @@ class Experiments:
 
     @property
     def n_inputs(self) -> int:
+        """Number of inputs."""
         return int(self.u_scale.size)
 
     @property
     def n_outputs(self) -> int:
+        """Number of outputs."""
         return int(self.y_scale.size)
 
     @property
     def n_experiments(self) -> int:
+        """Number of experiments."""
         return len(self.u)
 
     @property
     def n_samples(self) -> tuple[int, ...]:
+        """Number of samples of each experiment."""
         return tuple(int(y.shape[0]) for y in self.y)
 
     def scaled_z(self, index: int) -> FloatArray:

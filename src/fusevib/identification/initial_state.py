@@ -12,7 +12,7 @@ from fusevib.identification.simulation import discrete_response, io_arrays
 
 
 def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput) -> FloatArray:
-    """The ``x0`` that minimises the simulation error ``||y - yhat(x0)||`` (linear least squares).
+    """Estimate the ``x0`` that minimises the simulation error ``||y - yhat(x0)||`` (linear least squares).
 
     Parameters
     ----------

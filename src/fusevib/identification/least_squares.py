@@ -46,6 +46,24 @@ class ModalFilters:
 
     @classmethod
     def from_matrices(cls, A: FloatArray, C: FloatArray) -> ModalFilters:
+        """Build the filters from the modes of ``A`` and their share of ``C``.
+
+        Parameters
+        ----------
+        A : ndarray, shape (n_states, n_states)
+            Discrete-time state matrix.
+        C : ndarray, shape (n_outputs, n_states)
+            Output matrix.
+
+        Returns
+        -------
+        ModalFilters
+
+        Raises
+        ------
+        ModelError
+            If the eigenvectors of ``A`` are nearly dependent (repeated poles).
+        """
         eigenvalues, V = np.linalg.eig(A)
         if np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
             raise ModelError(
@@ -79,7 +97,7 @@ class ModalFilters:
         return cls(poles=np.asarray(poles), imaginary=np.asarray(imaginary), T=T)
 
     def signals(self, u: FloatArray, out: FloatArray) -> None:
-        """Inputs filtered by each mode, into ``out`` of shape (n_samples, n_signals, n_inputs).
+        """Filter the inputs by each mode, into ``out`` of shape (n_samples, n_signals, n_inputs).
 
         ``psi_q[k] = sum_{l < k} lambda_q^(k-1-l) u[l]``.
         """

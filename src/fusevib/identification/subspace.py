@@ -225,7 +225,7 @@ def project(
     max_order: int,
     feedthrough: bool,
 ) -> Projection:
-    """Steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD."""
+    """Run steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD."""
     m, p = data.n_inputs, data.n_outputs
     arx_aic: FloatArray | None = None
     records = [data.scaled_z(e) for e in range(data.n_experiments)]
@@ -287,7 +287,7 @@ def realise(
     estimate_x0: bool,
     stable: bool,
 ) -> SubspaceEstimate:
-    """Steps 3-5 of the algorithm for one model order."""
+    """Run steps 3-5 of the algorithm for one model order."""
     p = data.n_outputs
     s = projection.singular_values
     if not 1 <= order < projection.future * p:
@@ -329,7 +329,7 @@ def realise(
 def order_from_singular_values(
     canonical_correlations: FloatArray, n_columns: int, past_rows: int, max_order: int
 ) -> int:
-    """Number of canonical correlations clearly above the noise floor (at most ``max_order``).
+    """Count the canonical correlations clearly above the noise floor (at most ``max_order``).
 
     With no dynamics, the squared canonical correlations between ``a = future * n_outputs``
     future outputs and ``b`` past rows over ``N`` columns spread up to about

@@ -25,7 +25,7 @@ from fusevib.io.models import StoredModel
 
 
 def columns(signals: TimeSignals, names: Sequence[str], label: str, source: str) -> FloatArray:
-    """The named columns of ``signals``, or an error naming ``label`` and the valid columns.
+    """Return the named columns of ``signals``, or raise an error naming ``label`` and the valid columns.
 
     Parameters
     ----------
@@ -225,7 +225,7 @@ def predict_signals(
     estimate_x0: bool = False,
     source: str = "signals",
 ) -> TimeSignals:
-    """Simulated outputs of a stored model for the inputs in ``signals``.
+    """Simulate the outputs of a stored model for the inputs in ``signals``.
 
     Parameters
     ----------
