@@ -95,7 +95,7 @@ def load_nodes(model: AircraftModel) -> tuple[int, ...]:
 
 
 def case_forces(case: AircraftLoadCase, time_s: FloatArray) -> FloatArray:
-    """Forces of ``case`` at times ``time_s``: shape (n_samples, 10), N, right wing first."""
+    """Return the forces of ``case`` at times ``time_s``: shape (n_samples, 10), N, right wing first."""
     t = as_vector(time_s, "time_s")
     definition = CASES[case]
     shape = (
@@ -110,7 +110,7 @@ def case_forces(case: AircraftLoadCase, time_s: FloatArray) -> FloatArray:
 
 
 def _excited(modes: ModalResult, loads: FloatArray) -> ModalResult:
-    """The modes the loads can excite: a mode with no modal force never moves from rest."""
+    """Keep the modes the loads can excite: a mode with no modal force never moves from rest."""
     modal_force = np.linalg.norm(modes.mode_shapes.T @ loads, axis=1)
     keep = modal_force > 1e-9 * modal_force.max()
     return ModalResult(
@@ -175,7 +175,7 @@ def aircraft_state_space(
 
 
 def wing_resultant_frf(response: FrequencyResponse) -> FrequencyResponse:
-    """The FRF to 1 N on each wing, spread evenly over that wing's load points.
+    """Return the FRF to 1 N on each wing, spread evenly over that wing's load points.
 
     A force ``F`` on a wing puts ``F / n`` on each of its ``n`` points, so the column of a wing
     is the mean of its points' columns.
@@ -217,7 +217,7 @@ def wing_resultant_frf(response: FrequencyResponse) -> FrequencyResponse:
 
 
 def static_response(model: AircraftModel, force: FloatArray) -> FloatArray:
-    """Static displacements ``K x = f`` (m, rad) of the aircraft under nodal loads ``force``.
+    """Solve ``K x = f`` for the static displacements (m, rad) of the aircraft under nodal loads ``force``.
 
     On the elastic supports nothing resists fore-aft translation (a rigid-body mode, ``K``
     singular); vertical loads do not excite it, so that DOF is held at zero. A load that does

@@ -131,7 +131,7 @@ def _undamped_modes(model: StructuralModel, n_modes: int | None) -> tuple[FloatA
 
 
 def modal_damping_matrix(model: StructuralModel, modes: FloatArray) -> FloatArray:
-    """The modal damping matrix ``X^T C X`` (1/s), shape (n_modes, n_modes)."""
+    """Return the modal damping matrix ``X^T C X`` (1/s), shape (n_modes, n_modes)."""
     return np.asarray(modes.T @ (model.C @ modes), dtype=float)
 
 

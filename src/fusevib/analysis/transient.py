@@ -138,7 +138,7 @@ def simulate_many(
     dt: float | None = None,
     hold: Hold = Hold.ZOH,
 ) -> list[FloatArray]:
-    """Outputs of ``model`` from rest for several input records (a load campaign).
+    """Simulate the outputs of ``model`` from rest for several input records (a load campaign).
 
     The same as ``simulate(model, u, dt=dt, hold=hold, states=False).outputs.values`` for each
     record, with the discretisation and the modal decomposition done once, and records of equal

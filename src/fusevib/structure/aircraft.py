@@ -60,7 +60,7 @@ class SectionProperties:
     def solid(
         cls, chord: float, thickness: float, E: float, nu: float, rho: float
     ) -> SectionProperties:
-        """A solid rectangle ``chord x thickness`` of an isotropic material.
+        """Return the section properties of a solid rectangle ``chord x thickness`` of an isotropic material.
 
         ``J = c t^3 / 3 (1 - 0.63 t / c)`` (thin-rectangle torsion constant, Roark), ``G = E / (2 (1 + nu))``.
         """
@@ -212,7 +212,7 @@ class AircraftConfig:
     rayleigh: tuple[float, float] | None = None
 
     def modal_damping(self, omega_rad_s: np.ndarray) -> np.ndarray:
-        """The modal damping terms ``2 zeta_r omega_r`` (1/s) of modes at ``omega_rad_s``.
+        """Return the modal damping terms ``2 zeta_r omega_r`` (1/s) of modes at ``omega_rad_s``.
 
         A rigid-body mode (``omega = 0``) has none under modal damping, and ``alpha`` under
         Rayleigh damping.

@@ -39,6 +39,7 @@ class ModalDamping:
     ratios: float | tuple[float, ...]
 
     def __post_init__(self) -> None:
+        """Check that every ratio is in [0, 1); store one ratio as a float, several as a tuple."""
         values = as_vector(self.ratios, "ratios")
         if np.any(values < 0.0) or np.any(values >= 1.0):
             raise ValidationError(
@@ -77,6 +78,7 @@ class RayleighDamping:
     beta: float
 
     def __post_init__(self) -> None:
+        """Check that ``alpha`` (1/s) and ``beta`` (s) are non-negative; store them as floats."""
         object.__setattr__(
             self, "alpha", as_scalar(self.alpha, "alpha", nonnegative=True, unit="1/s")
         )

@@ -40,6 +40,7 @@ class Spring:
     stiffness: float
 
     def __post_init__(self) -> None:
+        """Check that the stiffness (N/m) is non-negative; store it as a float."""
         object.__setattr__(
             self, "stiffness", as_scalar(self.stiffness, "stiffness", nonnegative=True, unit="N/m")
         )
@@ -54,6 +55,7 @@ class Dashpot:
     coefficient: float
 
     def __post_init__(self) -> None:
+        """Check that the coefficient (N s/m) is non-negative; store it as a float."""
         object.__setattr__(
             self,
             "coefficient",

@@ -218,7 +218,7 @@ _ORDINALS = ("1st", "2nd", "3rd", "4th", "5th", "6th")
 
 
 def rigid_body_modes(model: AircraftModel) -> np.ndarray:
-    """The six rigid-body motions of the whole aircraft: shape (n_dof, 6), one per fuselage DOF.
+    """Return the six rigid-body motions of the whole aircraft: shape (n_dof, 6), one per fuselage DOF.
 
     Column ``d`` is the displacement of every DOF when the aircraft moves rigidly with a unit
     value of fuselage DOF ``d`` (empty when the fuselage is fixed).
@@ -295,7 +295,7 @@ def _sign_changes(field: np.ndarray) -> int:
 def describe_modes(
     model: AircraftModel, modes: np.ndarray, frequencies_hz: np.ndarray
 ) -> tuple[str, ...]:
-    """A phrase per mode: "fuselage heave (z)", "wing 1st bending, symmetric", ...
+    """Describe each mode in a phrase: "fuselage heave (z)", "wing 1st bending, symmetric", ...
 
     Each mode is split into the rigid-body motion that follows the fuselage node and the elastic
     rest. When the rigid part carries most of the kinetic energy, the mode is named by the
@@ -364,7 +364,7 @@ def describe_modes(
 def vertical_force_loads(
     model: AircraftModel, nodes: Sequence[int], chordwise_offset_m: float
 ) -> tuple[np.ndarray, list[str]]:
-    """Unit vertical (z) forces at span stations, applied ``chordwise_offset_m`` ahead of the elastic axis.
+    """Build unit vertical (z) forces at span stations, applied ``chordwise_offset_m`` ahead of the elastic axis.
 
     One column per load point, right wing first then left, at the given span node numbers
     (1 = first node outboard of the root). A beam wing takes the force at its node with the

@@ -53,7 +53,7 @@ def beam_mesh(
     *,
     flap_axis: ArrayInput,
 ) -> BeamMesh:
-    """A straight beam from ``start`` to ``end`` (m) with ``n_elements`` equal elements.
+    """Mesh a straight beam from ``start`` to ``end`` (m) with ``n_elements`` equal elements.
 
     Parameters
     ----------

@@ -59,7 +59,7 @@ def plate_mesh(
     n_chord: int,
     solid: SolidSection,
 ) -> PlateMesh:
-    """A rectangular wing plate from ``y = root_y`` to ``tip_y`` (m), chord along x centred on 0.
+    """Mesh a rectangular wing plate from ``y = root_y`` to ``tip_y`` (m), chord along x centred on 0.
 
     Parameters
     ----------

@@ -88,7 +88,7 @@ def _curvature_rows(nodes: FloatArray, slope: FloatArray, stations: FloatArray) 
 
 
 def _line(model: AircraftModel, side: WingSide, chord_index: int | None) -> tuple[str, ...]:
-    """The span-line node names: the elastic axis, or chord station ``chord_index`` of a plate."""
+    """Return the span-line node names: the elastic axis, or chord station ``chord_index`` of a plate."""
     if chord_index is None:
         return model.span_lines[side.value]
     wing = model.config.wing
