@@ -59,7 +59,7 @@ class Strips:
 
 
 def strips_at_nodes(span_positions_m: ArrayInput, chord_m: float | ArrayInput) -> Strips:
-    """Strips around wing nodes, with tributary widths.
+    """Build strips around wing nodes, with tributary widths.
 
     Parameters
     ----------

@@ -42,6 +42,7 @@ class PointLoads:
     amplitudes: FloatArray
 
     def __post_init__(self) -> None:
+        """Check that there is at least one DOF and one amplitude (N) per DOF; store them."""
         dofs = as_labels(self.dofs, "dofs")
         if not dofs:
             raise ValidationError("dofs: expected at least one loaded DOF, got none")
@@ -99,6 +100,7 @@ class SineLoad:
     angular_frequency: float
 
     def __post_init__(self) -> None:
+        """Check that ``angular_frequency`` (rad/s) is positive; store it as a float."""
         object.__setattr__(
             self,
             "angular_frequency",
@@ -107,7 +109,7 @@ class SineLoad:
 
     @classmethod
     def from_hz(cls, forces: PointLoads, frequency_hz: float) -> SineLoad:
-        """A sine of ``frequency_hz`` (Hz), i.e. ``Omega = 2 pi frequency_hz``."""
+        """Build a sine of ``frequency_hz`` (Hz), i.e. ``Omega = 2 pi frequency_hz``."""
         f = as_scalar(frequency_hz, "frequency_hz", positive=True, unit="Hz")
         return cls(forces=forces, angular_frequency=2.0 * np.pi * f)
 

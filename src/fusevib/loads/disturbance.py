@@ -81,7 +81,7 @@ class Turbulence:
         dt: float,
         seed: int,
     ) -> TimeSignals:
-        """A seeded realisation: channels u, v, w (m/s) and p, q, r (rad/s).
+        """Draw a seeded realisation: channels u, v, w (m/s) and p, q, r (rad/s).
 
         Parameters
         ----------
@@ -128,7 +128,7 @@ class DiscreteGust:
     def sample(
         self, *, altitude_m: float, airspeed_m_s: float, duration_s: float, dt: float
     ) -> TimeSignals:
-        """The gust as channels w (m/s, positive down) and p (rad/s, zero: it is uniform).
+        """Return the gust as channels w (m/s, positive down) and p (rad/s, zero: it is uniform).
 
         Parameters
         ----------

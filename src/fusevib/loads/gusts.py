@@ -71,7 +71,7 @@ def one_minus_cosine_gust(
     start_s: float = 0.0,
     direction: GustDirection = GustDirection.UP,
 ) -> TimeSignals:
-    """A 1 - cos gust as a time series of the vertical gust velocity.
+    """Build a 1 - cos gust as a time series of the vertical gust velocity.
 
     Parameters
     ----------

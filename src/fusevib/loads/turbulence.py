@@ -290,7 +290,7 @@ def _von_karman_filter(kind: str) -> tuple[np.ndarray, np.ndarray, float]:
 def _zpk_states(
     poles: np.ndarray, zeros: np.ndarray, gain: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A cascade realisation of ``k prod(1 + s/z) / prod(1 + s/p)`` (one state per pole)."""
+    """Build a cascade realisation of ``k prod(1 + s/z) / prod(1 + s/p)`` (one state per pole)."""
     n = poles.size
     A = np.zeros((n, n))
     B = np.zeros((n, 1))
@@ -393,7 +393,7 @@ def _discretise(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np
 
 
 def generate(field: TurbulenceField, *, duration_s: float, dt: float, seed: int) -> TimeSignals:
-    """A seeded realisation of the six turbulence components at one flight condition.
+    """Generate a seeded realisation of the six turbulence components at one flight condition.
 
     Parameters
     ----------

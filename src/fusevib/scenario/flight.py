@@ -65,7 +65,7 @@ Disturbance = Turbulence | DiscreteGust | TimeSignals
 
 
 def _noise_seed(seed: int) -> int:
-    """A sensor-noise seed independent of the disturbance's ``seed``."""
+    """Derive a sensor-noise seed independent of the disturbance's ``seed``."""
     return int(np.random.SeedSequence([seed, NOISE_STREAM]).generate_state(1)[0] >> 1)  # 31 bits
 
 
@@ -122,6 +122,7 @@ class Flight:
     lift_curve_slope_per_rad: float = 2.0 * math.pi
 
     def __post_init__(self) -> None:
+        """Check the aircraft (elastic or free supports), the flight condition, ``n_modes``, ``chain``."""
         if not isinstance(self.aircraft, AircraftConfig):
             raise ValidationError(
                 f"aircraft: expected an AircraftConfig (fusevib.default_aircraft() or "
@@ -207,8 +208,11 @@ class Flight:
 
     @property
     def system(self) -> StateSpaceModel:
-        """Continuous modal model: nodal lift ``F_R<k>``, ``F_L<k>`` (N) in; the fuselage's
-        ``F.ux .. F.rz`` (m, rad), then the open-circuit voltages ``V_R<i>``, ``V_L<i>`` (V) out."""
+        """Continuous modal model: nodal lift in; fuselage motion and open-circuit voltages out.
+
+        Inputs ``F_R<k>``, ``F_L<k>`` (N); outputs the fuselage's ``F.ux .. F.rz`` (m, rad), then
+        the open-circuit voltages ``V_R<i>``, ``V_L<i>`` (V).
+        """
         return self._plant.system
 
     @cached_property

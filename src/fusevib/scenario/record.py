@@ -60,6 +60,7 @@ class FlightRecord:
     attributes: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        """Check that every group present is a :class:`TimeSignals` on the time of ``sensors``."""
         for name in GROUPS:
             signals = getattr(self, name)
             if signals is None:
@@ -87,11 +88,11 @@ class FlightRecord:
         return self.sensors.n_samples
 
     def groups(self) -> dict[str, TimeSignals]:
-        """The groups of channels that are present, by name (see :data:`GROUPS`)."""
+        """Return the groups of channels that are present, by name (see :data:`GROUPS`)."""
         return {name: getattr(self, name) for name in GROUPS if getattr(self, name) is not None}
 
     def to_dataset(self) -> xarray.Dataset:
-        """The record as an :class:`xarray.Dataset` (see the module docstring).
+        """Convert the record to an :class:`xarray.Dataset` (see the module docstring).
 
         Returns
         -------

@@ -61,13 +61,13 @@ class MeasurementChain:
     def from_circuit(
         cls, capacitance_f: float, resistance_ohm: float, **kwargs: object
     ) -> MeasurementChain:
-        """A chain whose high-pass comes from the patch capacitance and the input resistance."""
+        """Build a chain whose high-pass comes from the patch capacitance and the input resistance."""
         C = as_scalar(capacitance_f, "capacitance", positive=True, unit="F")
         R = as_scalar(resistance_ohm, "resistance", positive=True, unit="ohm")
         return cls(time_constant_s=R * C, **kwargs)  # type: ignore[arg-type]
 
     def apply(self, voltages: ArrayInput, dt: float) -> FloatArray:
-        """Recorded voltages (n_samples, n_patches) from open-circuit ones, sampled every ``dt`` s."""
+        """Return the recorded voltages (n_samples, n_patches) from open-circuit ones, sampled every ``dt`` s."""
         u = as_signal_array(voltages, "voltages")
         step = as_scalar(dt, "dt", positive=True, unit="s")
         y = np.array(u, dtype=float)

@@ -45,6 +45,7 @@ class ModeBasis:
     slope: FloatArray
 
     def __post_init__(self) -> None:
+        """Check that ``deflection`` and ``slope`` are 2-D arrays of the same shape."""
         if self.deflection.shape != self.slope.shape or self.deflection.ndim != 2:
             raise ValidationError(
                 f"slope: expected the shape of deflection {self.deflection.shape}, "
@@ -112,7 +113,7 @@ class ModeBasis:
         *,
         root_frame: bool = False,
     ) -> ModeBasis:
-        """The FE aircraft's modes read at the patch boundaries of one wing.
+        """Read the FE aircraft's modes at the patch boundaries of one wing.
 
         Parameters
         ----------

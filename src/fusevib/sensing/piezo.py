@@ -72,6 +72,7 @@ class PatchLayout:
     h_b: FloatArray
 
     def __post_init__(self) -> None:
+        """Check the patches (positive h31, h_s, h_b; in order, not overlapping); store arrays."""
         start = np.array(as_vector(self.x_start, "x_start"), dtype=float)
         end = np.array(as_vector(self.x_end, "x_end", length=start.size), dtype=float)
         n = start.size
@@ -108,6 +109,7 @@ class PatchLayout:
 
     @property
     def n_patches(self) -> int:
+        """Number of patches."""
         return int(self.x_start.size)
 
     @property
