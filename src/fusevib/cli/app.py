@@ -37,7 +37,7 @@ app = typer.Typer(
 
 
 def console() -> Console:
-    """The console tables are printed on (stdout, no highlighting, long lines kept whole)."""
+    """Return the console tables are printed on (stdout, no highlighting, long lines kept whole)."""
     return Console(stderr=False, highlight=False, soft_wrap=True)
 
 
@@ -58,7 +58,7 @@ def _one_line(message: str) -> str:
 
 
 def _is_usage_error(exc: BaseException) -> bool:
-    """A click-style command-line error (typer vendors click in recent releases)."""
+    """Tell whether ``exc`` is a click-style command-line error (typer vendors click in recent releases)."""
     return hasattr(exc, "format_message") and isinstance(getattr(exc, "exit_code", None), int)
 
 

@@ -96,7 +96,7 @@ def gust_discrete(
         GustDirection, typer.Option("--direction", help="Up- or down-gust.")
     ] = GustDirection.UP,
 ) -> None:
-    """A 1 - cos gust (CS/FAR 25.341 form): time, w (m/s, body axes, positive down).
+    """Generate a 1 - cos gust (CS/FAR 25.341 form): time, w (m/s, body axes, positive down).
 
     Example: fusevib gust discrete --gradient-length 20 --airspeed 25 --duration 5 --dt 0.01 --start 1 --out gust.csv
     """

@@ -122,7 +122,7 @@ def read_data(path: Path, name: str = "DATA") -> TimeSignals:
 
 
 def read_aircraft_model(path: Path) -> AircraftModel:
-    """The finite-element model of the AIRCRAFT file."""
+    """Read the AIRCRAFT file and build its finite-element model."""
     from fusevib.io.aircraft_file import read_aircraft
     from fusevib.structure.fe.aircraft_model import build_aircraft
 
@@ -172,7 +172,7 @@ def time_grid(duration: float, dt: float) -> FloatArray:
 
 
 def preset(name: str, damping_ratio: float, sine_reading: SineReading) -> Preset:
-    """The ``--preset`` model with ``--damping-ratio`` and ``--sine-reading``."""
+    """Return the ``--preset`` model with ``--damping-ratio`` and ``--sine-reading``."""
     from fusevib.core.validation import as_scalar
     from fusevib.presets import get_preset
 

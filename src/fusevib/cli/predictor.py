@@ -136,7 +136,7 @@ def predictor_eval(
 
 
 def _select(record: TimeSignals, names: Sequence[str], what: str, path: Path) -> TimeSignals:
-    """The named channels of a record (``V_*`` matches every ``V_`` column, in file order).
+    """Select the named channels of a record (``V_*`` matches every ``V_`` column, in file order).
 
     An unknown name, or a pattern that matches nothing, is an error naming ``what`` and the
     record's columns.

@@ -36,7 +36,7 @@ def reproduce(
 
 @contextlib.contextmanager
 def stage_progress(console: Console) -> Iterator[Callable[[str], None]]:
-    """A progress callback: a rich progress bar on a terminal, one line per stage otherwise."""
+    """Yield a progress callback: a rich progress bar on a terminal, one line per stage otherwise."""
     if not console.is_terminal:
         yield lambda line: console.print(line)
         return

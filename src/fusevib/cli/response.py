@@ -77,7 +77,7 @@ def _aircraft_system(path: Path, n_modes: int) -> StateSpaceModel:
 def _simulate_aircraft(
     path: Path, load: AircraftLoadCase, forces: Path | None, time: FloatArray, n_modes: int
 ) -> TimeSignals:
-    """The FE aircraft's response to a thesis case or to forces read from a file."""
+    """Simulate the FE aircraft's response to a thesis case or to forces read from a file."""
     from fusevib.analysis.aircraft_response import CASES, case_forces
     from fusevib.analysis.transient import simulate as run_simulation
 
