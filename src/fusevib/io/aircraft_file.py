@@ -401,7 +401,7 @@ def read_aircraft(path: str | os.PathLike[str]) -> AircraftConfig:
 
 
 def default_aircraft() -> AircraftConfig:
-    """The thesis UAV: :data:`DEFAULT_TOML` read.
+    """Return the thesis UAV: :data:`DEFAULT_TOML` read.
 
     Returns
     -------

@@ -60,7 +60,7 @@ def _nested(matrix: FloatArray | None) -> list[list[float]] | None:
 
 
 def model_to_dict(stored: StoredModel) -> dict[str, Any]:
-    """The JSON-ready dictionary of a stored model."""
+    """Return the JSON-ready dictionary of a stored model."""
     m = stored.model
     return {
         "format": FORMAT,

@@ -32,7 +32,7 @@ from fusevib.prediction.records import Records, check_sample_time, gather
 
 
 def default_estimator() -> SubspaceID:
-    """The estimator a :class:`FuselagePredictor` uses when given none.
+    """Return the estimator a :class:`FuselagePredictor` uses when given none.
 
     ``SubspaceID(max_order=30, feedthrough=True, noise_model=False)``: the sensors and the
     fuselage respond to the same loads at the same instant (a direct term ``D``), and the
@@ -374,7 +374,7 @@ class FuselagePredictor(BaseEstimator):
 
 
 def _common_dt(u: Records, y: Records, dt: float | None) -> float:
-    """The one sample time of every record (``dt``, or the records' own)."""
+    """Return the one sample time of every record (``dt``, or the records' own)."""
     if u.dt is not None and y.dt is not None:
         check_sample_time(y.dt, u.dt, "fuselage")
     found = u.dt if u.dt is not None else y.dt

@@ -35,7 +35,7 @@ FORMAT_V1 = "fusevib.predictor/1"
 
 
 def _plain(value: Any) -> Any:
-    """A parameter value as JSON: enums by value, tuples as lists."""
+    """Convert a parameter value to JSON: enums by value, tuples as lists."""
     if isinstance(value, enum.Enum):
         return value.value
     if isinstance(value, tuple):
@@ -44,7 +44,7 @@ def _plain(value: Any) -> Any:
 
 
 def predictor_to_dict(predictor: FuselagePredictor) -> dict[str, Any]:
-    """The JSON-ready form of a fitted predictor (see the module docstring).
+    """Return the JSON-ready form of a fitted predictor (see the module docstring).
 
     Parameters
     ----------
@@ -87,7 +87,7 @@ def save_predictor(predictor: FuselagePredictor, path: str | os.PathLike[str]) -
 
 
 def _estimator(content: dict[str, Any], where: str) -> SubspaceID | None:
-    """The estimator stored in a file of either format."""
+    """Return the estimator stored in a file of either format."""
     if content["format"] == FORMAT_V1:
         params = dict(content.get("parameters") or {})
         params.pop("lead_samples", None)

@@ -35,7 +35,7 @@ class Preset:
     loads: Mapping[str, DeterministicLoad]
 
     def load(self, name: str) -> DeterministicLoad:
-        """The load case called ``name``."""
+        """Return the load case called ``name``."""
         if name not in self.loads:
             raise ValidationError(
                 f"load: unknown load case {name!r} for preset {self.name!r}; expected one of: "

@@ -51,7 +51,7 @@ class SineReading(enum.Enum):
 def thesis_3dof(
     *, damping_ratio: float = 0.05, sine_reading: SineReading = SineReading.EQUATIONS
 ) -> Preset:
-    """The ``thesis-3dof`` preset.
+    """Build the ``thesis-3dof`` preset.
 
     Parameters
     ----------
@@ -94,7 +94,7 @@ def thesis_3dof(
 
 
 def thesis_eq_2_26_state_space() -> StateSpaceModel:
-    """The thesis's Eq. 2.26 state space, as printed, with the two wing forces as inputs.
+    """Return the thesis's Eq. 2.26 state space, as printed, with the two wing forces as inputs.
 
     For comparison only. Its damping rows come from Table 4's dashpot values, which are
     inconsistent (``b2`` is 14.1436 N s/m in the wing rows and 31.626 N s/m in the fuselage
