@@ -8,9 +8,12 @@ import pytest
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
+from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.identification.workflow import compare_signals, identify_signals, predict_signals
 from fusevib.io.models import StoredModel
+
+from .conftest import noisy, random_modal_system
 
 
 def _record(dt: float = 0.01, n: int = 50) -> TimeSignals:
@@ -61,8 +64,7 @@ def test_identify_errors_name_the_argument_and_the_file(
             records,
             inputs,
             outputs,
-            order=2,
-            method=SubspaceMethod.MOESP,
+            estimator=SubspaceID(order=2, method=SubspaceMethod.MOESP),
             sources=["a.csv", "b.csv"][: len(records)],
         )
 
@@ -84,3 +86,21 @@ def test_compare_and_predict_name_the_model_columns_they_miss(stored: StoredMode
         ValidationError, match=r"^v\.csv: sample time 0\.02 s differs from the model's dt"
     ):
         predict_signals(stored, _record(dt=0.02), source="v.csv")
+
+
+def test_identify_wraps_the_estimator_it_is_given() -> None:
+    """The estimator is cloned, and the provenance states its parameters and the order used."""
+    rng = np.random.default_rng(3)
+    system = random_modal_system(1, 1, 1, rng)  # one mode: two states
+    u = rng.standard_normal((2000, 1))
+    record = TimeSignals(
+        np.arange(2000.0), np.hstack([u, noisy(system.simulate(u), 40, rng)]), ("F1", "z")
+    )
+    given = SubspaceID(order=2, method=SubspaceMethod.CVA, noise_model=False)
+    result = identify_signals([record], ("F1",), ("z",), estimator=given, sources=["a.csv"])
+    assert not hasattr(given, "model_")
+    provenance = result.stored.provenance
+    assert provenance["method"] == "cva"
+    assert provenance["order"] == result.stored.model.n_states == 2
+    assert provenance["order_chosen"] == "given"
+    assert provenance["noise_model"] is False

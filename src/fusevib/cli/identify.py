@@ -94,6 +94,7 @@ def identify(
 
     Example: fusevib identify data.csv --input F1,F2 --output z --order auto --out model.json
     """
+    from fusevib.identification import SubspaceID
     from fusevib.identification.workflow import identify_signals
     from fusevib.io import check_writable
     from fusevib.io.models import model_to_dict, write_model
@@ -110,17 +111,20 @@ def identify(
         raise FusevibError(f"--max-order: expected a positive integer, got {max_order}")
     records = [read_data(path) for path in data]
     with flag_names(input_names="--input", output_names="--output", records="DATA"):
-        result = identify_signals(
-            records,
-            inputs,
-            outputs,
-            order=chosen_order,
+        estimator = SubspaceID(
+            order="auto" if chosen_order is None else chosen_order,
             method=method,
             horizon=horizon,
             max_order=max_order,
             feedthrough=feedthrough,
             noise_model=noise_model,
             order_criterion=order_criterion,
+        )
+        result = identify_signals(
+            records,
+            inputs,
+            outputs,
+            estimator=estimator,
             refine_criterion=criterion if refine else None,
             sources=[path.name for path in data],
         )

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fusevib import __version__
+from fusevib.core.base import clone
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.core.validation import FloatArray
@@ -66,13 +67,7 @@ def identify_signals(
     input_names: Sequence[str],
     output_names: Sequence[str],
     *,
-    order: int | None,
-    method: SubspaceMethod,
-    horizon: int | None = None,
-    max_order: int = 20,
-    feedthrough: bool = False,
-    noise_model: bool = True,
-    order_criterion: OrderCriterion = OrderCriterion.SINGULAR_VALUES,
+    estimator: SubspaceID | None = None,
     refine_criterion: Criterion | None = None,
     sources: Sequence[str] = (),
 ) -> Identified:
@@ -86,10 +81,8 @@ def identify_signals(
         The experiments, each with every input and output column.
     input_names, output_names : sequence of str
         Columns of the inputs ``u`` and of the outputs ``y``; no name in both.
-    order : int or None
-        Model order; ``None`` chooses it by ``order_criterion`` (up to ``max_order``).
-    method, horizon, max_order, feedthrough, noise_model, order_criterion
-        As in :class:`~fusevib.identification.estimator.SubspaceID`.
+    estimator : SubspaceID, optional
+        How to identify (cloned, so the one given stays unfitted); ``SubspaceID()`` by default.
     refine_criterion : Criterion, optional
         Refine the subspace model by prediction-error minimisation of this criterion.
     sources : sequence of str, optional
@@ -117,15 +110,13 @@ def identify_signals(
                 f"{dt:.6g} s; resample one of them first"
             )
     first = records[0]
-    estimator = SubspaceID(
-        order="auto" if order is None else order,
-        method=method,
-        horizon=horizon,
-        max_order=max_order,
-        feedthrough=feedthrough,
-        noise_model=noise_model,
-        order_criterion=order_criterion,
-    ).fit(
+    chosen = SubspaceID() if estimator is None else clone(estimator)
+    if not isinstance(chosen, SubspaceID):
+        raise ValidationError(f"estimator: expected a SubspaceID, got {type(estimator).__name__}")
+    params = chosen.get_params()
+    method = SubspaceMethod(params["method"])
+    criterion = OrderCriterion(params["order_criterion"])
+    fitted = chosen.fit(
         us,
         ys,
         dt=dt,
@@ -134,21 +125,19 @@ def identify_signals(
         input_units=tuple(first.units[first.names.index(n)] for n in inputs),
         output_units=tuple(first.units[first.names.index(n)] for n in outputs),
     )
-    model, x0 = estimator.model_, estimator.x0_
+    model, x0 = fitted.model_, fitted.x0_
     provenance: dict[str, Any] = {
         "tool": f"fusevib {__version__}",
         "method": method.value,
-        "order": estimator.order_,
-        "order_chosen": "given" if order is not None else f"auto ({order_criterion.value})",
-        "noise_model": noise_model,
-        "horizon": {"past": estimator.horizon_[0], "future": estimator.horizon_[1]},
-        "feedthrough": feedthrough,
+        "order": fitted.order_,
+        "order_chosen": "given" if params["order"] != "auto" else f"auto ({criterion.value})",
+        "noise_model": params["noise_model"],
+        "horizon": {"past": fitted.horizon_[0], "future": fitted.horizon_[1]},
+        "feedthrough": params["feedthrough"],
         "data": names,
         "n_samples": [r.n_samples for r in records],
-        "singular_values": [
-            float(v) for v in estimator.singular_values_[: 2 * estimator.order_ + 10]
-        ],
-        "fit_percent_estimation": estimator.fit_percent_,
+        "singular_values": [float(v) for v in fitted.singular_values_[: 2 * fitted.order_ + 10]],
+        "fit_percent_estimation": fitted.fit_percent_,
     }
     if refine_criterion is not None:
         result = refine(model, us, ys, criterion=refine_criterion, x0=x0 if len(us) > 1 else x0[0])
@@ -171,7 +160,7 @@ def identify_signals(
     ]
     # The estimation records' initial states are not stored: validation data start elsewhere.
     stored = StoredModel(model=model, x0=None, provenance=provenance)
-    return Identified(stored=stored, estimator=estimator, refined=refine_criterion is not None)
+    return Identified(stored=stored, estimator=fitted, refined=refine_criterion is not None)
 
 
 def _model_data(stored: StoredModel, signals: TimeSignals, source: str) -> tuple[FloatArray, float]:
