@@ -18,7 +18,7 @@ ORDER = ("identification", "simulation", "simulation_scaling", "predictor")
 
 
 def recorded() -> dict[str, Any]:
-    """The recorded benchmark tables (empty when none is shipped)."""
+    """Read the recorded benchmark tables (empty when none is shipped)."""
     source = resources.files("fusevib.report").joinpath("data/benchmarks.json")
     if not source.is_file():
         return {}

@@ -47,7 +47,7 @@ def ansys_note(relative_differences: Sequence[float]) -> str:
 
 
 def shape_text(shape: Sequence[float] | np.ndarray) -> str:
-    """A mode shape as ``[1, 2.478, 1]``: three decimals, trailing zeros dropped."""
+    """Format a mode shape as ``[1, 2.478, 1]``: three decimals, trailing zeros dropped."""
 
     def one(value: float) -> str:
         if abs(value) <= ZERO_TOLERANCE:

@@ -141,7 +141,7 @@ def _continuous_modes(A: tuple[tuple[float, ...], ...]) -> tuple[np.ndarray, np.
 def frequency_response_section(
     preset: Preset, modal: ModalResult, result: ChapterResult, figures_dir: Path, *, quick: bool
 ) -> tuple[dict[str, Any], str]:
-    """The thesis's Eq. 2.26 state space and the fuselage FRF (Figs. 15-16): metrics and note.
+    """Compare the thesis's Eq. 2.26 state space and the fuselage FRF (Figs. 15-16): metrics and note.
 
     Adds the Bode figure to ``result`` and writes its data into ``figures_dir``.
     """

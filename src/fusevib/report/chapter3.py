@@ -295,8 +295,11 @@ def _mode_shape_figure(
     modal: ModalResult,
     names: tuple[str, ...],
 ) -> None:
-    """Vertical deflection along the whole span (left tip to right tip) of the lowest modes that
-    move it, each scaled to a unit peak (thesis Table 3's mode shapes, for the FE aircraft)."""
+    """Plot the vertical deflection along the whole span of the lowest modes that move it.
+
+    From left tip to right tip, each mode scaled to a unit peak (thesis Table 3's mode shapes,
+    for the FE aircraft).
+    """
     config = aircraft.config
     half, span = 0.5 * config.fuselage.width, config.wing.semi_span
     stations = np.linspace(0.0, span, 41)

@@ -56,8 +56,11 @@ DECAY_TOLERANCE = 1e-6
 
 @dataclass(frozen=True)
 class StaticCase:
-    """A closed-form static beam: ``shape(x) -> (w, w')``, its boundary conditions and the
-    substrate thickness the patches sit on (m)."""
+    """A closed-form static beam and the substrate the patches sit on.
+
+    ``shape(x) -> (w, w')``, its boundary conditions and the substrate thickness the patches
+    sit on (m).
+    """
 
     name: str
     length_m: float
@@ -134,7 +137,7 @@ def convergence_table(EI: float) -> list[dict[str, object]]:
 def harmonic_cantilever(
     figures_dir: Path, result: ChapterResult, *, quick: bool
 ) -> dict[str, float]:
-    """The thesis's Figs. 38-39 on the stand-in steel cantilever (module docstring)."""
+    """Reproduce the thesis's Figs. 38-39 on the stand-in steel cantilever (module docstring)."""
     from fusevib.structure.aircraft import SectionProperties
     from fusevib.structure.fe.beams import beam_mesh
 
@@ -352,7 +355,7 @@ def decay_caption(n_patches: int, decay_error: float) -> str:
 
 
 def step_through_the_chain(figures_dir: Path, result: ChapterResult) -> dict[str, float]:
-    """A tip load applied at ``STEP_ON_S`` and held: ideal patch voltage vs the amplifier's."""
+    """Apply a tip load at ``STEP_ON_S`` and hold it: ideal patch voltage vs the amplifier's."""
     L, EI, P, n = default_aircraft().wing.semi_span, 960.0, STEP_LOAD_N, 30
     layout = PatchLayout.uniform(0.0, L, n, h_b=wing_thickness_m(default_aircraft()))
     x = layout.boundaries

@@ -64,7 +64,7 @@ MOVED_RMS = 1e-9
 
 
 def _chain(tau_s: float) -> MeasurementChain:
-    """The measurement chain: high-pass of time constant ``tau_s``, noise 40 dB down."""
+    """Build the measurement chain: high-pass of time constant ``tau_s``, noise 40 dB down."""
     return MeasurementChain(time_constant_s=tau_s, snr_db=NOISE_SNR_DB)
 
 

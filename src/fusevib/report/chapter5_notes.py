@@ -33,7 +33,7 @@ def quality(fits: Iterable[float]) -> str:
 def turbulence_note(
     validation: Sequence[Mapping[str, Any]], untouched: float, largest_heave_m: float
 ) -> str:
-    """The worst turbulence fit, and whether the unexcited DOFs stayed at zero."""
+    """Report the worst turbulence fit, and whether the unexcited DOFs stayed at zero."""
     fits = [
         value
         for row in validation
@@ -75,7 +75,7 @@ def point_load_note(
 
 
 def lead_note(lead_cost: Sequence[Mapping[str, Any]], dofs: Sequence[str]) -> str:
-    """The fits at each lead, and what the shortest lead costs."""
+    """Report the fits at each lead, and what the shortest lead costs."""
     base = lead_cost[0]["fit_percent"]
     costs = [max(base[d] - row["fit_percent"][d] for d in dofs) for row in lead_cost[1:]]
     listed = ", ".join(
@@ -108,7 +108,7 @@ def lead_note(lead_cost: Sequence[Mapping[str, Any]], dofs: Sequence[str]) -> st
 
 
 def input_note(comparison: Sequence[Mapping[str, Any]]) -> str:
-    """The recommendation on the predictor's inputs, with the numbers behind it."""
+    """Recommend the predictor's inputs, with the numbers behind it."""
     differences = [
         row["rebuilt_deflections"][dof] - value
         for row in comparison
@@ -142,7 +142,7 @@ def variant_notes(
     fast_tau_s: float,
     point_load_fits: Mapping[str, Mapping[str, float | None]],
 ) -> list[str]:
-    """Notes on the design alternatives, from their computed numbers (none in a quick run).
+    """Write notes on the design alternatives, from their computed numbers (none in a quick run).
 
     ``base`` is the chosen predictor's fit on moderate turbulence; ``point_load_fits`` its
     fits on every validation record, by case.
@@ -199,7 +199,7 @@ def variant_notes(
 
 
 def static_note(static: Mapping[str, Mapping[str, Any]], patches_per_wing: int) -> str:
-    """The rebuilt deflection's error in the thesis's static Chapter 5 cases."""
+    """Report the rebuilt deflection's error in the thesis's static Chapter 5 cases."""
     return (
         f"Static Chapter 5 cases (thesis Figs. 49-52): the deflection rebuilt from "
         f"{patches_per_wing} patches per wing is within "

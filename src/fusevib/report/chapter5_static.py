@@ -45,12 +45,12 @@ SUPPORT_NAMES = {SupportKind.FIXED: "fuselage fixed", SupportKind.ELASTIC: "elas
 
 
 def case_title(kind: SupportKind, right_n: float, left_n: float) -> str:
-    """A static case's title from its supports and its loads on the right and left wing (N)."""
+    """Return a static case's title from its supports and its loads on the right and left wing (N)."""
     return f"{SUPPORT_NAMES[kind]}, {right_n:g} N / {left_n:g} N"
 
 
 def run_static_cases(figures_dir: Path, result: ChapterResult) -> dict[str, dict[str, Any]]:
-    """The two cases of the module docstring: figures, data and errors."""
+    """Run the two cases of the module docstring: figures, data and errors."""
     metrics: dict[str, dict[str, Any]] = {}
     base = default_aircraft()
     for key, kind, right_n, left_n, stem in CASES:

@@ -59,7 +59,7 @@ def comparison_table(rows: Sequence[dict[str, Any]]) -> str:
 
 
 def simple_table(caption: str, header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
-    """An HTML table with a caption; numbers right-aligned."""
+    """Render an HTML table with a caption; numbers right-aligned."""
 
     def cell(value: Any) -> str:
         if isinstance(value, int | float) and not isinstance(value, bool):
@@ -80,7 +80,7 @@ def escape(text: str) -> str:
 
 
 def figure_block(png: bytes, caption: str, alt: str) -> str:
-    """A figure with its PNG embedded as a data URI."""
+    """Render a figure with its PNG embedded as a data URI."""
     data = base64.b64encode(png).decode("ascii")
     return (
         f'<figure><img alt="{html.escape(alt)}" src="data:image/png;base64,{data}">'
@@ -89,7 +89,7 @@ def figure_block(png: bytes, caption: str, alt: str) -> str:
 
 
 def page(title: str, subtitle: str, sections: Sequence[tuple[str, str]]) -> str:
-    """The whole document; ``sections`` are ``(heading, inner_html)``."""
+    """Render the whole document; ``sections`` are ``(heading, inner_html)``."""
     parts = "\n".join(
         f"<section><h2>{html.escape(h)}</h2>\n{body}</section>" for h, body in sections
     )

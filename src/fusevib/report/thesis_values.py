@@ -40,7 +40,7 @@ EQ_2_23_STEADY_AMPLITUDE_M = 3.1751e-4 - 2.6325e-7
 
 
 def eq_2_20_fuselage_step(t: np.ndarray) -> np.ndarray:
-    """The thesis's closed-form fuselage step response, Eq. 2.20, as printed (m)."""
+    """Evaluate the thesis's closed-form fuselage step response, Eq. 2.20, as printed (m)."""
     return (
         np.exp(-1.7271 * t) * (4.762e-4 * np.cos(34.499 * t) + 2.384e-5 * np.sin(34.499 * t))
         - np.exp(-5.9984 * t)
@@ -50,7 +50,7 @@ def eq_2_20_fuselage_step(t: np.ndarray) -> np.ndarray:
 
 
 def eq_2_23_fuselage_sine(t: np.ndarray) -> np.ndarray:
-    """The thesis's fuselage sine response, Eq. 2.23, as printed (m).
+    """Evaluate the thesis's fuselage sine response, Eq. 2.23, as printed (m).
 
     It multiplies a step-like response by ``sin(10 t)``, which is not the Duhamel integral of
     a sine load; shown only to compare with the correct closed form.
