@@ -46,7 +46,7 @@ def comparison_row(
 
 
 def wing_thickness_m(aircraft: AircraftConfig) -> float:
-    """The wing's solid-section thickness (m): the substrate ``h_b`` the patches sit on.
+    """Return the wing's solid-section thickness (m): the substrate ``h_b`` the patches sit on.
 
     The thesis's 20.6961 mm (its Appendix B script), read from the aircraft description.
     """
