@@ -28,29 +28,25 @@ from functools import cached_property
 
 import numpy as np
 
-from fusevib.analysis.modal import modal_analysis
-from fusevib.analysis.modal_reduction import modal_state_space
 from fusevib.analysis.transient import Hold, discretize, simulate
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_FE_LABELS, FUSELAGE_UNITS
+from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
 from fusevib.core.memory import check_memory
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import as_scalar
 from fusevib.loads.aero import (
     SEA_LEVEL_DENSITY,
-    Strips,
     spanwise_vertical_gust,
     strip_lift,
-    strips_at_nodes,
 )
 from fusevib.loads.disturbance import DiscreteGust, Turbulence
+from fusevib.scenario.plant import Plant, build_plant
 from fusevib.scenario.record import FlightRecord
 from fusevib.sensing.electronics import MeasurementChain
-from fusevib.sensing.piezo import PatchLayout, wing_patch_voltages
+from fusevib.sensing.piezo import PatchLayout
 from fusevib.structure.aircraft import AircraftConfig, SupportKind
-from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft, vertical_force_loads
-from fusevib.structure.fe.wing_fields import WingSide
+from fusevib.structure.fe.aircraft_model import AircraftModel
 
 #: The chain of the thesis's Chapter 5 set-up: a charge amplifier's high-pass of 10 s and
 #: white noise 40 dB below the voltages.
@@ -67,18 +63,6 @@ Disturbance = Turbulence | DiscreteGust | TimeSignals
 def _noise_seed(seed: int) -> int:
     """Derive a sensor-noise seed independent of the disturbance's ``seed``."""
     return int(np.random.SeedSequence([seed, NOISE_STREAM]).generate_state(1)[0] >> 1)  # 31 bits
-
-
-@dataclass(frozen=True, eq=False)
-class _Plant:
-    """The aircraft's FE model and its continuous loads -> (fuselage, voltages) system."""
-
-    model: AircraftModel
-    system: StateSpaceModel
-    strips: Strips
-    span_positions_m: np.ndarray
-    load_names: tuple[str, ...]
-    wingspan_m: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -159,47 +143,8 @@ class Flight:
         return PatchLayout.uniform(0.0, wing.semi_span, wing.n_elements, h_b=wing.solid.thickness)
 
     @cached_property
-    def _plant(self) -> _Plant:
-        config = self.aircraft
-        model = build_aircraft(config)
-        n = config.wing.n_elements
-        half = 0.5 * config.fuselage.width
-        offset = 0.25 * config.wing.chord
-        loads, load_names = vertical_force_loads(model, range(1, n + 1), offset)
-        outboard = half + model.wing_stations_m[1:]
-        layout = self.patches
-        voltages = np.vstack([wing_patch_voltages(model, side, layout) for side in WingSide])
-        if not 1 <= self.n_modes < model.structural.n_dof:
-            raise ValidationError(
-                f"n_modes: expected 1 to {model.structural.n_dof - 1}, got {self.n_modes}"
-            )
-        modes = modal_analysis(model.structural, n_modes=self.n_modes)
-        system = modal_state_space(
-            model.structural,
-            modes,
-            [],
-            list(FUSELAGE_FE_LABELS),
-            damping_terms=config.modal_damping(modes.natural_frequencies_rad_s),
-            load_vectors=loads,
-            input_names=load_names,
-            output_vectors=voltages,
-            output_names=self.sensor_names,
-            output_units=["V"] * len(self.sensor_names),
-        )
-        widths = strips_at_nodes(outboard, config.wing.chord).widths_m
-        strips = Strips(
-            np.concatenate([outboard, -outboard]),
-            np.full(2 * n, config.wing.chord),
-            np.concatenate([widths, widths]),
-        )
-        return _Plant(
-            model=model,
-            system=system,
-            strips=strips,
-            span_positions_m=strips.span_positions_m,
-            load_names=tuple(load_names),
-            wingspan_m=2.0 * (half + config.wing.semi_span),
-        )
+    def _plant(self) -> Plant:
+        return build_plant(self.aircraft, self.patches, self.n_modes, self.sensor_names)
 
     @property
     def model(self) -> AircraftModel:
