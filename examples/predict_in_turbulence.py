@@ -15,7 +15,7 @@ check = flight.fly(fv.Turbulence(), duration_s=60.0, dt=0.005, seed=2)
 estimator = fv.SubspaceID(order=10, feedthrough=True, noise_model=False, stable=False)
 predictor = fv.FuselagePredictor(estimator=estimator)  # lead_samples=k: predict k samples ahead
 predictor.fit(train.sensors, train.fuselage.select(["z", "rx", "ry"]))  # heave, roll, pitch
-print("fit (%) on turbulence it never saw:", predictor.score(check.sensors, check.fuselage))
+print("fit (%) on turbulence it never saw:", predictor.score_outputs(check.sensors, check.fuselage))
 predictor.reset()  # on board: one sample of the 60 voltages in, one prediction out
-stream = np.array([predictor.step(sample).copy() for sample in check.sensors.values])
+stream = np.array([predictor.step(sample) for sample in check.sensors.values])
 print("streamed = batch:", np.allclose(stream, predictor.predict(check.sensors), atol=1e-12))

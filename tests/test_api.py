@@ -14,17 +14,23 @@ API_PAGE = Path(__file__).parent.parent / "docs" / "api.md"
 ROW = re.compile(r"^\| `(?P<name>\w+)` \| .* \| `(?P<home>fusevib(\.\w+)*)` \|$")
 
 
-def documented() -> dict[str, str]:
-    rows = {}
+def rows() -> list[tuple[str, str]]:
+    found = []
     for line in API_PAGE.read_text(encoding="utf-8").splitlines():
         match = ROW.match(line)
         if match:
-            rows[match["name"]] = match["home"]
-    return rows
+            found.append((match["name"], match["home"]))
+    return found
 
 
-def test_the_api_page_lists_exactly_the_public_names():
-    assert set(documented()) == set(fusevib.__all__) - {"__version__"}
+def documented() -> dict[str, str]:
+    return dict(rows())
+
+
+def test_the_api_page_lists_exactly_the_public_names_once_each():
+    names = [name for name, _ in rows()]
+    assert len(names) == len(set(names))
+    assert set(names) == set(fusevib.__all__) - {"__version__"}
 
 
 @pytest.mark.parametrize(("name", "home"), sorted(documented().items()))

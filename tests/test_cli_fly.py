@@ -130,6 +130,8 @@ def test_predictor_fit_and_eval_on_flight_records(flights: list[Path], tmp_path:
         (["--turbulence", "light", "--altitude", "5000"], "--altitude: expected 3.048 m"),
         (["--turbulence", "severe", "--n-modes", "0"], "--n-modes: expected a positive integer"),
         (["--turbulence", "light", "--layout", "missing.toml"], "--layout:"),
+        (["--gust", "10", "--seed", "-1"], "--seed: expected an integer >= 0, got -1"),
+        (["--gust", "10", "--gust-start", "5"], "--gust-start: the gust starts at 5.0 s"),
     ],
 )
 def test_fly_errors(aircraft: Path, tmp_path: Path, capsys, extra: list[str], message: str):
@@ -158,3 +160,57 @@ def test_fly_refuses_other_outputs_and_missing_aircraft(aircraft: Path, tmp_path
     )
     assert code == 2
     assert "AIRCRAFT:" in err
+
+
+def test_fly_refuses_a_binary_aircraft_file(tmp_path: Path, capsys) -> None:
+    binary = tmp_path / "a.toml"
+    binary.write_bytes(b"\xff\xfe\x00garbage")
+    code, _, err = run(
+        ["fly", str(binary), "--gust", "10", "--out", str(tmp_path / "f.nc")], capsys
+    )
+    assert code == 2
+    assert "AIRCRAFT: a.toml: not UTF-8 text" in err
+
+
+def test_predictor_fit_names_the_file_sampled_at_another_rate(
+    flights: list[Path], tmp_path: Path, capsys
+) -> None:
+    """Two records at 5 ms and 10 ms: refused, naming the second file."""
+    from fusevib.scenario import read_flight
+
+    record = read_flight(flights[1])
+    coarse = tmp_path / "coarse.csv"
+    from fusevib.core.signals import TimeSignals
+    from fusevib.io.tables import write_signals_csv
+
+    every_other = TimeSignals(
+        record.time[::2], record.sensors.values[::2], record.sensors.names, record.sensors.units
+    )
+    fuselage = record.fuselage.select(["z"])
+    joined = TimeSignals(
+        every_other.time,
+        np.hstack([every_other.values, fuselage.values[::2]]),
+        (*every_other.names, "z"),
+    )
+    write_signals_csv(coarse, joined)
+    out = tmp_path / "p.json"
+    code, _, err = run(
+        [
+            "predictor",
+            "fit",
+            str(flights[0]),
+            str(coarse),
+            "--sensors",
+            "V_*",
+            "--outputs",
+            "z",
+            "--order",
+            "4",
+            "--out",
+            str(out),
+        ],
+        capsys,
+    )
+    assert code == 2
+    assert "DATA coarse.csv: sampled every 0.01 s, expected 0.005 s" in err
+    assert not out.exists()

@@ -12,10 +12,16 @@ EXAMPLES_DIR = Path(__file__).parent.parent / "examples"
 EXAMPLES = sorted(EXAMPLES_DIR.glob("*.py"))
 
 
+#: What an example must print, beyond printing something.
+EXPECTED = {"predict_in_turbulence.py": "streamed = batch: True"}
+
+
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
 def test_example_runs(path, capsys):
     runpy.run_path(str(path), run_name="__main__")
-    assert capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert out
+    assert EXPECTED.get(path.name, "") in out
 
 
 def code_lines(source: str) -> set[int]:

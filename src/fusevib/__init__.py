@@ -56,7 +56,7 @@ if TYPE_CHECKING:
     from fusevib.core.signals import TimeSignals
     from fusevib.core.statespace import StateSpaceModel
     from fusevib.core.structural import StructuralModel
-    from fusevib.identification.conversion import modal_parameters, to_continuous
+    from fusevib.identification.conversion import ContinuousMethod, modal_parameters, to_continuous
     from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
     from fusevib.identification.frequency import identify_frf
     from fusevib.identification.metrics import compare, fit_percent
@@ -69,17 +69,28 @@ if TYPE_CHECKING:
     from fusevib.io.tables import write_signals_csv
     from fusevib.loads.disturbance import DiscreteGust, Turbulence
     from fusevib.loads.gusts import GustDirection
-    from fusevib.loads.turbulence import Severity, SpectrumModel
-    from fusevib.prediction.predictor import FuselagePredictor
+    from fusevib.loads.turbulence import Severity, Specification, SpectrumModel
+    from fusevib.prediction.predictor import FuselagePredictor, default_estimator
     from fusevib.presets import get_preset, thesis_3dof
-    from fusevib.scenario.flight import Flight
+    from fusevib.scenario.flight import DEFAULT_CHAIN, Flight
     from fusevib.scenario.record import FlightRecord, read_flight
     from fusevib.sensing.electronics import MeasurementChain
     from fusevib.sensing.piezo import PatchLayout
     from fusevib.sensing.reconstruction import Boundary, reconstruct
-    from fusevib.structure.aircraft import AircraftConfig
+    from fusevib.structure.aircraft import (
+        AircraftConfig,
+        FuselageConfig,
+        PointMass,
+        SectionProperties,
+        SolidSection,
+        SupportKind,
+        SupportsConfig,
+        WingConfig,
+        WingStructure,
+    )
+    from fusevib.structure.damping import ModalDamping, RayleighDamping
     from fusevib.structure.fe.aircraft_model import AircraftModel, build_aircraft
-    from fusevib.structure.lumped import lumped_model
+    from fusevib.structure.lumped import GROUND, Dashpot, Spring, lumped_model
 
 #: Where each public name lives (module under ``fusevib``), in the order of ``docs/api.md``.
 _HOMES: dict[str, str] = {
@@ -89,6 +100,14 @@ _HOMES: dict[str, str] = {
     "read_flight": "scenario.record",
     # the aircraft
     "AircraftConfig": "structure.aircraft",
+    "WingConfig": "structure.aircraft",
+    "SectionProperties": "structure.aircraft",
+    "SolidSection": "structure.aircraft",
+    "WingStructure": "structure.aircraft",
+    "FuselageConfig": "structure.aircraft",
+    "SupportsConfig": "structure.aircraft",
+    "SupportKind": "structure.aircraft",
+    "PointMass": "structure.aircraft",
     "default_aircraft": "io.aircraft_file",
     "read_aircraft": "io.aircraft_file",
     "build_aircraft": "structure.fe.aircraft_model",
@@ -96,6 +115,11 @@ _HOMES: dict[str, str] = {
     "FuselageDOF": "core.fuselage",
     "FUSELAGE_DOFS": "core.fuselage",
     "lumped_model": "structure.lumped",
+    "Spring": "structure.lumped",
+    "Dashpot": "structure.lumped",
+    "GROUND": "structure.lumped",
+    "ModalDamping": "structure.damping",
+    "RayleighDamping": "structure.damping",
     "thesis_3dof": "presets",
     "get_preset": "presets",
     # loads
@@ -103,6 +127,7 @@ _HOMES: dict[str, str] = {
     "DiscreteGust": "loads.disturbance",
     "Severity": "loads.turbulence",
     "SpectrumModel": "loads.turbulence",
+    "Specification": "loads.turbulence",
     "GustDirection": "loads.gusts",
     "AircraftLoadCase": "analysis.aircraft_response",
     # responses
@@ -125,6 +150,7 @@ _HOMES: dict[str, str] = {
     "PatchLayout": "sensing.piezo",
     "read_layout": "io.layout_file",
     "MeasurementChain": "sensing.electronics",
+    "DEFAULT_CHAIN": "scenario.flight",
     "reconstruct": "sensing.reconstruction",
     "Boundary": "sensing.reconstruction",
     # identification
@@ -138,8 +164,10 @@ _HOMES: dict[str, str] = {
     "fit_percent": "identification.metrics",
     "modal_parameters": "identification.conversion",
     "to_continuous": "identification.conversion",
+    "ContinuousMethod": "identification.conversion",
     # prediction
     "FuselagePredictor": "prediction.predictor",
+    "default_estimator": "prediction.predictor",
     "clone": "core.base",
     # data and files
     "TimeSignals": "core.signals",

@@ -108,3 +108,18 @@ def test_simulate_many_equals_one_record_at_a_time() -> None:
             assert np.allclose(y, alone, rtol=1e-10, atol=1e-12)
     with pytest.raises(ValidationError, match=r"records\[1\]: expected 2 channels"):
         simulate_many(model, [records[0], np.ones((10, 3))], dt=0.01)
+
+
+def test_a_hold_given_by_name_is_that_hold() -> None:
+    """'foh' is Hold.FOH (a ramp input is then exact); an unknown name is refused."""
+    model = StateSpaceModel(A=[[-1.0]], B=[[1.0]], C=[[1.0]], D=[[0.0]])
+    u = np.array([[0.0], [1.0], [2.0]])  # a ramp of slope 10 /s at dt = 0.1 s
+    by_name = simulate(model, u, dt=0.1, hold="foh").outputs.values
+    by_enum = simulate(model, u, dt=0.1, hold=Hold.FOH).outputs.values
+    assert np.array_equal(by_name, by_enum)
+    # x' = -x + 10 t from rest: x = 10 (t - 1 + exp(-t)).
+    t = np.array([0.0, 0.1, 0.2])
+    assert np.allclose(by_name[:, 0], 10 * (t - 1 + np.exp(-t)), rtol=0, atol=1e-12)
+    assert np.array_equal(discretize(model, 0.1, "foh").B, discretize(model, 0.1, Hold.FOH).B)
+    with pytest.raises(ValidationError, match="hold: expected one of 'zoh', 'foh', got 'linear'"):
+        simulate(model, u, dt=0.1, hold="linear")

@@ -12,7 +12,7 @@ import pytest
 from fusevib.core.exceptions import DimensionError, NotFittedError, ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.identification import SubspaceID
-from fusevib.identification.subspace import StabilityWarning
+from fusevib.identification.subspace import StabilityWarning, SubspaceMethod
 from fusevib.io.models import StoredModel, model_to_dict
 from fusevib.prediction import FuselagePredictor
 
@@ -48,7 +48,7 @@ def test_predicts_the_fuselage_on_a_new_realisation(
     fitted: FuselagePredictor, records: tuple[np.ndarray, ...]
 ) -> None:
     _, _, sensors, fuselage = records
-    assert fitted.score(sensors, fuselage)["z"] > 98.0
+    assert fitted.score_outputs(sensors, fuselage)["z"] > 98.0
 
 
 def test_streaming_equals_batch(fitted: FuselagePredictor, records: tuple[np.ndarray, ...]) -> None:
@@ -70,7 +70,7 @@ def test_lead_time_costs_accuracy(records: tuple[np.ndarray, ...]) -> None:
             warnings.simplefilter("ignore", StabilityWarning)
             predictor = FuselagePredictor(lead_samples=lead).fit(sensors, fuselage, dt=DT_3DOF_S)
         assert predictor.lead_time_s_ == pytest.approx(lead * DT_3DOF_S)
-        fits[lead] = predictor.score(sensors_val, fuselage_val)["y1"]
+        fits[lead] = predictor.score_outputs(sensors_val, fuselage_val)["y1"]
     assert fits[0] > fits[10] > fits[20]
     assert fits[10] > 97.0
 
@@ -112,7 +112,7 @@ def test_fit_on_time_signals_takes_their_names_and_sample_time(
     assert predictor.model_.output_names == ("z",)
     # Scored on signals in another channel order: taken by name.
     swapped = _signals(sensors_val[:, ::-1], ["x3", "x1"])
-    assert predictor.score(swapped, _signals(fuselage_val, ["z"]))["z"] > 98.0
+    assert predictor.score_outputs(swapped, _signals(fuselage_val, ["z"]))["z"] > 98.0
 
 
 def test_wrong_sample_time_is_refused(
@@ -196,3 +196,70 @@ def test_load_errors_name_the_file(tmp_path: Path) -> None:
     bad.write_text('{"format": "something"}', encoding="utf-8")
     with pytest.raises(ValidationError, match=r"predictor file bad\.json: expected format"):
         FuselagePredictor.load(bad)
+
+
+def test_score_is_the_mean_of_the_output_fits(
+    fitted: FuselagePredictor, records: tuple[np.ndarray, ...]
+) -> None:
+    """scikit-learn's contract: score(X, y) is one float, higher is better."""
+    _, _, sensors, fuselage = records
+    per_output = fitted.score_outputs(sensors, fuselage)
+    score = fitted.score(sensors, fuselage)
+    assert isinstance(score, float)
+    assert score == pytest.approx(np.mean(list(per_output.values())), rel=1e-15)
+
+
+def test_named_sensors_must_be_there(
+    fitted: FuselagePredictor, records: tuple[np.ndarray, ...]
+) -> None:
+    """A model with channel names takes records by name, never silently by position."""
+    _, _, sensors, fuselage = records
+    renamed = _signals(sensors, ["a", "b"])
+    with pytest.raises(ValidationError, match="sensors: expected the model's channels x1, x3"):
+        fitted.predict(renamed)
+    with pytest.raises(ValidationError, match="fuselage: expected the model's channels z; miss"):
+        fitted.score(_signals(sensors, ["x1", "x3"]), _signals(fuselage, ["w"]))
+
+
+def test_load_then_save_keeps_the_estimator(tmp_path: Path, records) -> None:
+    """The estimator's parameters survive save -> load -> save, enums as enums."""
+    sensors, fuselage, _, _ = records
+    estimator = SubspaceID(order=4, method="cva", feedthrough=True, noise_model=False)
+    original = FuselagePredictor(estimator=estimator).fit(sensors, fuselage, dt=DT_3DOF_S)
+    first, second = tmp_path / "a.json", tmp_path / "b.json"
+    original.save(first)
+    loaded = FuselagePredictor.load(first)
+    loaded.save(second)
+    assert json.loads(first.read_text())["estimator"] == json.loads(second.read_text())["estimator"]
+    params = FuselagePredictor.load(second).get_params()
+    assert params["estimator__method"] is SubspaceMethod.CVA
+    assert params["estimator__order"] == 4
+
+
+def test_a_fitted_predictor_pickles(fitted: FuselagePredictor, records) -> None:
+    import pickle
+
+    _, _, sensors, _ = records
+    again = pickle.loads(pickle.dumps(fitted))
+    assert np.array_equal(again.predict(sensors[:300]), fitted.predict(sensors[:300]))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"lead_samples": 2.7}, r"lead_samples: expected an integer >= 0, got 2\.7"),
+        ({"fit_percent_training": [1, 2]}, "fit_percent_training: expected a JSON object"),
+        ({"estimator": {"class": "SubspaceID", "parameters": [1]}}, "estimator.parameters"),
+        ({"estimator": {"class": "SubspaceID", "parameters": {"ordr": 3}}}, "estimator param"),
+    ],
+)
+def test_a_damaged_predictor_file_is_named(
+    tmp_path: Path, fitted: FuselagePredictor, change: dict, message: str
+) -> None:
+    path = tmp_path / "p.json"
+    fitted.save(path)
+    content = json.loads(path.read_text())
+    content.update(change)
+    path.write_text(json.dumps(content))
+    with pytest.raises(ValidationError, match=message):
+        FuselagePredictor.load(path)

@@ -25,12 +25,13 @@ def test_turbulence_note_reports_the_worst_fit_and_judges_zero() -> None:
         row("turbulence", "moderate", z=98.8, rx=96.5, ry=98.6),
         row("gust", "gust", z=10.0),  # not turbulence: not counted
     ]
-    text = notes.turbulence_note(validation, untouched=5e-9, largest_heave_m=0.01)
+    text = notes.turbulence_note(validation, (5e-9, 1e-14), (0.01, 0.1))
     assert "at least 94.5 %" in text
     assert "predicted well" in text
-    assert "is zero to round-off (largest value 5.0e-09" in text
-    moved = notes.turbulence_note(validation, untouched=1e-7, largest_heave_m=0.01)
-    assert "is not zero" in moved
+    assert "is zero to round-off (largest 5.0e-09 m and 1.0e-14 rad" in text
+    assert "is not zero" in notes.turbulence_note(validation, (1e-7, 1e-14), (0.01, 0.1))
+    # A yaw of 1e-6 of the roll is at the threshold: not zero any more.
+    assert "is not zero" in notes.turbulence_note(validation, (5e-9, 1e-7), (0.01, 0.1))
 
 
 def test_point_loads_poorly_predicted_say_why() -> None:

@@ -46,7 +46,7 @@ def held_gust(ideal: Flight) -> FlightRecord:
     """A 1 m/s up-gust (w = -1) ramped on over 2 s and held to 40 s: 8 time constants of the
     lowest elastic mode (1 / (zeta omega) = 2 s at 1.6 Hz, 5 %) after the ramp."""
     time = DT_S * np.arange(round(40.0 / DT_S) + 1)
-    return ideal.fly(TimeSignals(time, -np.clip(time / 2.0, 0.0, 1.0), ("w",)))
+    return ideal.fly(TimeSignals(time, -np.clip(time / 2.0, 0.0, 1.0), ("w",)), seed=0)
 
 
 def test_uniform_gust_lift_is_strip_theory(ideal: Flight, held_gust: FlightRecord) -> None:
@@ -78,17 +78,24 @@ def test_symmetric_gust_moves_only_heave_roll_pitch(held_gust: FlightRecord) -> 
     assert others < 1e-6 * heave
 
 
-def test_roll_gradient_alone_rolls_without_heave(ideal: Flight) -> None:
-    time = DT_S * np.arange(2001)
-    gust = TimeSignals(
-        time, np.column_stack([np.zeros(time.size), 0.02 * np.sin(2 * np.pi * time)]), ("w", "p")
+def test_a_held_roll_gradient_rolls_right_wing_down(ideal: Flight) -> None:
+    """p > 0 pushes the right wing down (w = p y, positive down): rx < 0, no heave or pitch,
+    settling to the static FE solution of the same loads."""
+    time = DT_S * np.arange(round(40.0 / DT_S) + 1)
+    p = 0.01 * np.clip(time / 2.0, 0.0, 1.0)  # rad/s, ramped on over 2 s and held
+    record = ideal.fly(TimeSignals(time, np.column_stack([0 * p, p]), ("w", "p")), seed=0)
+    model = ideal.model
+    loads, _ = vertical_force_loads(
+        model, range(1, N_ELEMENTS + 1), 0.25 * ideal.aircraft.wing.chord
     )
-    record = ideal.fly(gust)
-    roll = np.abs(record.fuselage.select(["rx"]).values).max()
-    assert roll > 0.0
-    # Heave compared with the roll's motion at the wing tip, pitch with the roll itself.
-    assert np.abs(record.fuselage.channel("z")).max() < 1e-6 * roll * ideal.wingspan_m / 2
-    assert np.abs(record.fuselage.channel("ry")).max() < 1e-6 * roll
+    static = static_response(model, loads @ record.loads.values[-1])
+    roll = record.fuselage.channel("rx")
+    exact = static[model.structural.dof_labels.index("F.rx")]
+    assert exact < 0.0
+    assert roll[-1] == pytest.approx(exact, rel=1e-5)
+    largest = np.abs(roll).max()
+    assert np.abs(record.fuselage.channel("z")).max() < 1e-6 * largest * ideal.wingspan_m / 2
+    assert np.abs(record.fuselage.channel("ry")).max() < 1e-6 * largest
 
 
 def test_ideal_chain_records_the_open_circuit_voltages(held_gust: FlightRecord) -> None:
@@ -113,7 +120,7 @@ def test_noise_is_40_db_below_and_seeded(aircraft) -> None:
 def test_given_forces_load_only_their_nodes(ideal: Flight) -> None:
     time = DT_S * np.arange(400)
     forces = TimeSignals(time, np.ones((400, 1)), (f"F_L{N_ELEMENTS}",))
-    record = ideal.fly(forces)
+    record = ideal.fly(forces, seed=0)
     assert record.disturbance is None
     loads = record.loads
     assert np.array_equal(loads.channel(f"F_L{N_ELEMENTS}"), np.ones(400))
@@ -123,7 +130,7 @@ def test_given_forces_load_only_their_nodes(ideal: Flight) -> None:
 def test_discrete_gust_uses_the_flight_altitude(aircraft) -> None:
     """The CS 25.341 design velocity at 3000 m, in true airspeed, peaks at t = start + H / V."""
     flight = Flight(aircraft, altitude_m=3000.0, n_modes=10)
-    record = flight.fly(DiscreteGust(20.0, start_s=0.5), duration_s=3.0, dt=DT_S)
+    record = flight.fly(DiscreteGust(20.0, start_s=0.5), duration_s=3.0, dt=DT_S, seed=0)
     assert record.disturbance is not None
     u_ref = 17.07 + (13.41 - 17.07) * 3000.0 / 4572.0  # m/s EAS, linear in altitude
     sigma = (1.0 - 2.25577e-5 * 3000.0) ** 4.2559  # ISA density ratio
@@ -161,15 +168,27 @@ def test_the_readers_of_the_cli_read_a_flight_file(tmp_path, held_gust: FlightRe
 @pytest.mark.parametrize(
     ("call", "message"),
     [
-        (lambda f: f.fly(Turbulence(), dt=DT_S), "duration_s, dt: expected both"),
-        (lambda f: f.fly(Turbulence(), duration_s=1e6, dt=1e-4), "10000000001 samples of"),
-        (lambda f: f.fly(Turbulence(), duration_s=1e-3, dt=DT_S), "dt: expected at most"),
+        (lambda f: f.fly(Turbulence(), dt=DT_S, seed=0), "duration_s, dt: expected both"),
         (
-            lambda f: f.fly("moderate", duration_s=1.0, dt=DT_S),
+            lambda f: f.fly(Turbulence(), duration_s=1e6, dt=1e-4, seed=0),
+            r"duration_s, dt: 10000000001 samples of .* choose a larger dt or a shorter duration_s",
+        ),
+        (lambda f: f.fly(Turbulence(), duration_s=1e-3, dt=DT_S, seed=0), "dt: expected at most"),
+        (lambda f: f.fly(Turbulence(), duration_s=1.0, dt=DT_S, seed=-1), "seed: expected an"),
+        (
+            lambda f: f.fly(Turbulence(), duration_s=1.0, dt=DT_S, seed=1, noise_seed=1.5),
+            r"noise_seed: expected an integer >= 0, got 1\.5",
+        ),
+        (
+            lambda f: f.fly(DiscreteGust(20.0, start_s=5.0), duration_s=2.0, dt=DT_S, seed=0),
+            "start_s: the gust starts at 5.0 s, after the record's 2.0 s",
+        ),
+        (
+            lambda f: f.fly("moderate", duration_s=1.0, dt=DT_S, seed=0),
             "disturbance: expected a Turbulence",
         ),
         (
-            lambda f: f.fly(TimeSignals(np.arange(3.0), np.ones(3), ("F_X1",))),
+            lambda f: f.fly(TimeSignals(np.arange(3.0), np.ones(3), ("F_X1",)), seed=0),
             "disturbance: unknown channel 'F_X1'",
         ),
         (lambda f: f.discrete_system(-1.0), "dt: expected a positive number"),
@@ -180,24 +199,51 @@ def test_bad_flights_are_named(ideal: Flight, call, message: str) -> None:
         call(ideal)
 
 
-def test_a_fixed_fuselage_cannot_fly(aircraft) -> None:
-    fixed = dataclasses.replace(
-        aircraft, supports=dataclasses.replace(aircraft.supports, kind=SupportKind.FIXED)
-    )
-    with pytest.raises(ValidationError, match="aircraft: its supports are 'fixed'"):
-        Flight(fixed)
+def test_only_the_elastic_supports_can_fly(aircraft) -> None:
+    """Fixed, the fuselage cannot move; free, nothing restrains its rigid-body modes."""
+    for kind in (SupportKind.FIXED, SupportKind.FREE):
+        other = dataclasses.replace(
+            aircraft, supports=dataclasses.replace(aircraft.supports, kind=kind)
+        )
+        with pytest.raises(ValidationError, match=f"aircraft: its supports are '{kind.value}'"):
+            Flight(other)
     with pytest.raises(ValidationError, match="airspeed_m_s: expected a positive number"):
         Flight(aircraft, airspeed_m_s=0.0)
     with pytest.raises(ValidationError, match="aircraft: expected an AircraftConfig"):
         Flight("aircraft.toml")
 
 
-def test_the_memory_budget_is_checked_before_flying(ideal: Flight, monkeypatch) -> None:
-    """Per sample: 20 loads, 6 gust values, 60 states, 26 outputs, 2 x 20 voltages, twice."""
-    per_sample = 2 * 8 * (20 + 6 + 60 + 26 + 40)
-    n_samples = 1001
-    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", str(per_sample * n_samples - 1))
-    with pytest.raises(ValidationError, match="1001 samples of 152 channels and states need"):
-        ideal.fly(Turbulence(), duration_s=5.0, dt=DT_S)
-    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", str(per_sample * n_samples))
-    assert ideal.fly(Turbulence(), duration_s=5.0, dt=DT_S).n_samples == n_samples
+def test_the_memory_estimate_covers_what_a_flight_allocates(ideal: Flight, monkeypatch) -> None:
+    """The estimate is above the peak that tracemalloc measures, and refuses past the budget."""
+    import tracemalloc
+
+    n_samples = 2001
+    captured: list[float] = []
+    monkeypatch.setattr(
+        "fusevib.scenario.flight.check_memory", lambda n, what, advice: captured.append(n)
+    )
+    ideal.fly(Turbulence(), duration_s=1.0, dt=DT_S, seed=0)  # the plant, built once
+    tracemalloc.start()
+    ideal.fly(Turbulence(), duration_s=10.0, dt=DT_S, seed=0)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    estimate = captured[-1]
+    assert peak <= estimate <= 3 * peak
+    monkeypatch.undo()
+    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", str(int(estimate) - 1))
+    with pytest.raises(ValidationError, match=f"duration_s, dt: {n_samples} samples of"):
+        ideal.fly(Turbulence(), duration_s=10.0, dt=DT_S, seed=0)
+    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", str(int(estimate) + 1))
+    assert ideal.fly(Turbulence(), duration_s=10.0, dt=DT_S, seed=0).n_samples == n_samples
+
+
+def test_disturbances_name_their_own_fields() -> None:
+    assert Turbulence("light").severity.value == "light"
+    with pytest.raises(ValidationError, match="severity: expected one of 'light', 'moderate'"):
+        Turbulence("windy")
+    with pytest.raises(ValidationError, match="gradient_length_m: expected a positive number"):
+        DiscreteGust(-20.0)
+    with pytest.raises(ValidationError, match="start_s: expected a non-negative number"):
+        DiscreteGust(20.0, start_s=-1.0)
+    with pytest.raises(ValidationError, match="direction: expected one of 'up', 'down'"):
+        DiscreteGust(20.0, direction="sideways")

@@ -52,8 +52,37 @@ class HoldMatrices:
     dt: float
 
 
-def hold_matrices(A: FloatArray, B: FloatArray, dt: float, hold: Hold) -> HoldMatrices:
-    """Exact one-step matrices of ``x' = A x + B u`` for a ZOH or FOH input (Van Loan's method)."""
+def as_hold(value: Hold | str) -> Hold:
+    """``value`` as a :class:`Hold` (``Hold.FOH`` or ``"foh"``); an error naming ``hold``."""
+    if isinstance(value, Hold):
+        return value
+    try:
+        return Hold(value)
+    except ValueError:
+        allowed = ", ".join(repr(h.value) for h in Hold)
+        raise ValidationError(f"hold: expected one of {allowed}, got {value!r}") from None
+
+
+def hold_matrices(A: FloatArray, B: FloatArray, dt: float, hold: Hold | str) -> HoldMatrices:
+    """Compute the exact one-step matrices of ``x' = A x + B u`` (Van Loan's method).
+
+    Parameters
+    ----------
+    A : ndarray, shape (n_states, n_states)
+        Continuous state matrix (1/s).
+    B : ndarray, shape (n_states, n_inputs)
+        Input matrix.
+    dt : float
+        Step (s).
+    hold : Hold or str
+        The input between samples: ``ZOH`` (constant) or ``FOH`` (linear).
+
+    Returns
+    -------
+    HoldMatrices
+        ``Phi``, ``Gamma0`` and ``Gamma1`` (zero for ZOH).
+    """
+    hold = as_hold(hold)
     n, m = B.shape
     step = as_scalar(dt, "dt", positive=True, unit="s")
     big = np.zeros((n + 2 * m, n + 2 * m))
@@ -67,7 +96,7 @@ def hold_matrices(A: FloatArray, B: FloatArray, dt: float, hold: Hold) -> HoldMa
     return HoldMatrices(Phi=Phi, Gamma0=Gamma0, Gamma1=Gamma1, dt=step)
 
 
-def discretize(model: StateSpaceModel, dt: float, hold: Hold = Hold.ZOH) -> StateSpaceModel:
+def discretize(model: StateSpaceModel, dt: float, hold: Hold | str = Hold.ZOH) -> StateSpaceModel:
     """Exact discrete-time equivalent of a continuous model, sample time ``dt`` (s).
 
     For FOH the result is in standard form with the shifted state ``xi = x - Gamma1 u``::
@@ -76,6 +105,20 @@ def discretize(model: StateSpaceModel, dt: float, hold: Hold = Hold.ZOH) -> Stat
 
     (the same as ``scipy.signal.cont2discrete(..., method="foh")``). The innovation gain, if
     any, is dropped: it belongs to a noise model identified in discrete time.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Continuous-time model.
+    dt : float
+        Sample time (s).
+    hold : Hold or str, default ZOH
+        The input between samples.
+
+    Returns
+    -------
+    StateSpaceModel
+        Discrete-time model with ``dt`` set.
     """
     if model.is_discrete:
         raise ValidationError(f"model: expected a continuous-time model, got dt = {model.dt} s")
@@ -108,12 +151,13 @@ class SimulationResult:
 
 
 def _transition(
-    model: StateSpaceModel, dt: float | None, hold: Hold
+    model: StateSpaceModel, dt: float | None, hold: Hold | str
 ) -> tuple[float, FloatArray, FloatArray]:
     """``dt``, ``Phi`` and ``G`` of ``x[k+1] = Phi x[k] + G [u[k]; u[k+1]]``.
 
     The second block of ``G`` is zero for a discrete model and for ZOH.
     """
+    hold = as_hold(hold)  # checked for a discrete model too, where it plays no part
     if model.is_discrete:
         assert model.dt is not None
         if dt is not None and not np.isclose(dt, model.dt, rtol=1e-9):
@@ -136,7 +180,7 @@ def simulate_many(
     records: Sequence[ArrayInput],
     *,
     dt: float | None = None,
-    hold: Hold = Hold.ZOH,
+    hold: Hold | str = Hold.ZOH,
 ) -> list[FloatArray]:
     """Simulate the outputs of ``model`` from rest for several input records (a load campaign).
 
@@ -177,7 +221,7 @@ def simulate(
     inputs: ArrayInput | TimeSignals,
     *,
     dt: float | None = None,
-    hold: Hold = Hold.ZOH,
+    hold: Hold | str = Hold.ZOH,
     x0: ArrayInput | None = None,
     states: bool = True,
 ) -> SimulationResult:
@@ -196,8 +240,8 @@ def simulate(
     dt : float, optional
         Sample time (s). Required for a continuous model given a plain array; for a discrete
         model it must equal ``model.dt`` when given.
-    hold : Hold, default ZOH
-        Inter-sample input behaviour for a continuous model.
+    hold : Hold or str, default ZOH
+        Inter-sample input behaviour for a continuous model (a discrete model has none).
     x0 : array_like, shape (n_states,), optional
         Initial state (rest by default).
     states : bool, default True

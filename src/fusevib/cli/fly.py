@@ -98,8 +98,9 @@ def fly(
         "dt": "--dt",
         "time_constant_s": "--high-pass",
         "snr_db": "--snr-db",
-        "gradient_length": "--gust",
-        "start": "--gust-start",
+        "gradient_length_m": "--gust",
+        "start_s": "--gust-start",
+        "seed": "--seed",
         "altitude": "--altitude",
         "layout": "--layout",
     }

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import fnmatch
 import json
-from collections.abc import Sequence
+import re
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -56,6 +58,15 @@ def predictor_fit(
     max_order: Annotated[
         int, typer.Option("--max-order", help="Largest order 'auto' considers.")
     ] = 30,
+    stable: Annotated[
+        bool,
+        typer.Option(
+            "--stable/--no-stable",
+            help="Reflect identified poles outside the unit circle inside (with a warning). "
+            "Behind a charge amplifier's high-pass the sensors -> fuselage dynamics have a pole "
+            "at z = 1 (the high-pass's inverse): --no-stable keeps it.",
+        ),
+    ] = True,
     json_output: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
 ) -> None:
     """Fit a fuselage predictor (sensors -> fuselage DOFs) on one or more records.
@@ -78,11 +89,13 @@ def predictor_fit(
         max_order=max_order,
         feedthrough=True,
         noise_model=False,
+        stable=stable,
     )
     with flag_names(lead_samples="--lead-samples", max_order="--max-order", order="--order"):
         u = [_select(r, sensor_names, "--sensors", p) for r, p in zip(records, data, strict=True)]
         y = [_select(r, output_names, "--outputs", p) for r, p in zip(records, data, strict=True)]
-        predictor = FuselagePredictor(estimator=estimator, lead_samples=lead_samples).fit(u, y)
+        with _record_files(data):
+            predictor = FuselagePredictor(estimator=estimator, lead_samples=lead_samples).fit(u, y)
     predictor.save(target)
     summary = {
         "order": predictor.order_,
@@ -123,7 +136,7 @@ def predictor_eval(
     sensors = _select(record, model.input_names, "predictor sensors", data)
     outputs = _select(record, model.output_names, "predictor outputs", data)
     with file_argument("DATA"):
-        fits = predictor.score(sensors, outputs)
+        fits = predictor.score_outputs(sensors, outputs)
     if json_output:
         typer.echo(json.dumps({"fit_percent": fits, "lead_time_s": predictor.lead_time_s_}))
         return
@@ -151,3 +164,15 @@ def _select(record: TimeSignals, names: Sequence[str], what: str, path: Path) ->
             )
         chosen += [m for m in (matches or [name]) if m not in chosen]
     return record.select(chosen)
+
+
+@contextlib.contextmanager
+def _record_files(paths: Sequence[Path]) -> Iterator[None]:
+    """Name the file behind a record the library calls ``sensors[k]`` or ``fuselage[k]``."""
+    try:
+        yield
+    except FusevibError as exc:
+        match = re.match(r"(sensors|fuselage)\[(\d+)\]", str(exc))
+        if match is not None and int(match.group(2)) < len(paths):
+            exc.args = (f"DATA {paths[int(match.group(2))].name}" + str(exc)[match.end() :],)
+        raise

@@ -40,7 +40,7 @@ def memory_budget() -> int:
     return int(float(match.group(1)) * 1024 ** _POWERS[match.group(2).upper()])
 
 
-def check_memory(n_bytes: float, what: str) -> None:
+def check_memory(n_bytes: float, what: str, *, advice: str = "a smaller problem") -> None:
     """Refuse a step whose arrays would need more than :func:`memory_budget`.
 
     Parameters
@@ -48,12 +48,15 @@ def check_memory(n_bytes: float, what: str) -> None:
     n_bytes : float
         Estimated peak size of the step's arrays (bytes).
     what : str
-        The step and the argument that sized it, for the message (``"dt: 1000001 samples"``).
+        The arguments that sized the step and what they ask for, for the message
+        (``"duration_s, dt: 1000001 samples of 152 channels"``).
+    advice : str, default "a smaller problem"
+        What to choose instead (``"a larger dt or a shorter duration_s"``).
     """
     budget = memory_budget()
     if n_bytes > budget:
         raise ValidationError(
             f"{what} need about {n_bytes / 2**30:.2f} GiB, more than the "
             f"{budget / 2**30:.2f} GiB allowed ({ENVIRONMENT}, or "
-            f"{DEFAULT_FRACTION:.0%} of this machine's memory); make the step smaller"
+            f"{DEFAULT_FRACTION:.0%} of this machine's memory); choose {advice}"
         )

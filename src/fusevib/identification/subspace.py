@@ -141,7 +141,7 @@ def _gram(bank: GramBank, data: Experiments, past: int, future: int) -> tuple[Fl
         raise ValidationError(
             f"data: too few samples for horizons past={past}, future={future}: need at least "
             f"{rows + blocks - 1} samples in one record, got {max(data.n_samples)}; "
-            "use more data or a shorter --horizon"
+            "use more data, or a shorter horizon (the estimator's `horizon`)"
         )
 
     # Reorder rows to [U_f; U_p; Y_p; Y_f].

@@ -397,7 +397,13 @@ def read_aircraft(path: str | os.PathLike[str]) -> AircraftConfig:
     source = Path(path)
     if not source.is_file():
         raise ValidationError(f"aircraft file {str(source)!r} does not exist")
-    return parse_aircraft(source.read_text(encoding="utf-8"), source=source.name)
+    try:
+        text = source.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValidationError(
+            f"{source.name}: not UTF-8 text (byte {exc.start}); expected an aircraft TOML file"
+        ) from None
+    return parse_aircraft(text, source=source.name)
 
 
 def default_aircraft() -> AircraftConfig:

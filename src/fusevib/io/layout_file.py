@@ -55,7 +55,12 @@ def read_layout(path: str | os.PathLike[str]) -> PatchLayout:
     source = Path(path)
     if not source.is_file():
         raise ValidationError(f"file {str(source)!r} does not exist")
-    text = source.read_text(encoding="utf-8")
+    try:
+        text = source.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValidationError(
+            f"{source.name}: not UTF-8 text (byte {exc.start}); expected a patch layout TOML file"
+        ) from None
     try:
         content = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

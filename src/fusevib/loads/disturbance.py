@@ -10,11 +10,15 @@ r in rad/s), which :func:`fusevib.loads.aero.spanwise_vertical_gust` spreads ove
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
+from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
+from fusevib.core.validation import as_scalar
 from fusevib.loads.gusts import GustDirection, one_minus_cosine_gust
 from fusevib.loads.turbulence import (
     Severity,
@@ -24,6 +28,8 @@ from fusevib.loads.turbulence import (
     generate,
     low_altitude_field,
 )
+
+_E = TypeVar("_E", bound=enum.Enum)
 
 
 @dataclass(frozen=True)
@@ -43,6 +49,15 @@ class Turbulence:
     severity: Severity = Severity.MODERATE
     model: SpectrumModel = SpectrumModel.DRYDEN
     specification: Specification = Specification.MIL_F_8785C
+
+    def __post_init__(self) -> None:
+        """Take the enums by value too (``Turbulence("light")``); name a wrong one."""
+        for name, kind in (
+            ("severity", Severity),
+            ("model", SpectrumModel),
+            ("specification", Specification),
+        ):
+            object.__setattr__(self, name, _member(getattr(self, name), kind, name))
 
     def field(
         self, *, altitude_m: float, airspeed_m_s: float, wingspan_m: float
@@ -125,6 +140,15 @@ class DiscreteGust:
     direction: GustDirection = GustDirection.UP
     alleviation: float = 1.0
 
+    def __post_init__(self) -> None:
+        """Check each field by its own name (m, m/s, s); take the direction by value too."""
+        as_scalar(self.gradient_length_m, "gradient_length_m", positive=True, unit="m")
+        if self.amplitude_m_s is not None:
+            as_scalar(self.amplitude_m_s, "amplitude_m_s", positive=True, unit="m/s")
+        as_scalar(self.start_s, "start_s", nonnegative=True, unit="s")
+        as_scalar(self.alleviation, "alleviation", positive=True)
+        object.__setattr__(self, "direction", _member(self.direction, GustDirection, "direction"))
+
     def sample(
         self, *, altitude_m: float, airspeed_m_s: float, duration_s: float, dt: float
     ) -> TimeSignals:
@@ -141,6 +165,11 @@ class DiscreteGust:
         -------
         TimeSignals
         """
+        if self.start_s >= as_scalar(duration_s, "duration_s", positive=True, unit="s"):
+            raise ValidationError(
+                f"start_s: the gust starts at {self.start_s} s, after the record's "
+                f"{duration_s} s; start it earlier or record longer"
+            )
         gust = one_minus_cosine_gust(
             self.gradient_length_m,
             airspeed_m_s,
@@ -158,3 +187,14 @@ class DiscreteGust:
             ("w", "p"),
             ("m/s", "rad/s"),
         )
+
+
+def _member(value: object, kind: type[_E], name: str) -> _E:
+    """``value`` as a member of the enum ``kind`` (given as a member or by its value)."""
+    if isinstance(value, kind):
+        return value
+    try:
+        return kind(value)
+    except ValueError:
+        allowed = ", ".join(repr(member.value) for member in kind)
+        raise ValidationError(f"{name}: expected one of {allowed}, got {value!r}") from None

@@ -24,7 +24,13 @@ from fusevib.core.exceptions import DimensionError, ValidationError
 from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
+from fusevib.core.validation import (
+    ArrayInput,
+    FloatArray,
+    as_signal_array,
+    as_vector,
+    default_labels,
+)
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import discrete_response
@@ -69,7 +75,7 @@ class FuselagePredictor(BaseEstimator):
     Examples
     --------
     >>> predictor = FuselagePredictor(estimator=SubspaceID(order=8))  # doctest: +SKIP
-    >>> predictor.fit(flight.sensors, flight.fuselage).score(other.sensors, other.fuselage)
+    >>> predictor.fit(flight.sensors, flight.fuselage).score_outputs(other.sensors, other.fuselage)
     ...                                                               # doctest: +SKIP
     """
 
@@ -177,9 +183,7 @@ class FuselagePredictor(BaseEstimator):
         assert model.dt is not None
         if isinstance(sensors, TimeSignals):
             check_sample_time(sensors.dt, model.dt, "sensors")
-            if set(model.input_names) <= set(sensors.names):
-                return sensors.select(model.input_names).values
-            sensors = sensors.values
+            return _by_name(sensors, model.input_names, "u", "sensors")
         if dt is not None:
             check_sample_time(dt, model.dt, "dt")
         return as_signal_array(sensors, "sensors", n_channels=model.n_inputs)
@@ -236,8 +240,7 @@ class FuselagePredictor(BaseEstimator):
         Returns
         -------
         ndarray, shape (n_outputs,)
-            The fuselage ``lead_samples_`` ahead. The array is overwritten by the next call:
-            copy it to keep it.
+            The fuselage ``lead_samples_`` ahead.
         """
         if check:
             self._fitted()
@@ -262,7 +265,7 @@ class FuselagePredictor(BaseEstimator):
         out: FloatArray = result[self._n :]
         return out
 
-    def score(
+    def score_outputs(
         self,
         sensors: TimeSignals | ArrayInput,
         fuselage: TimeSignals | ArrayInput,
@@ -276,8 +279,8 @@ class FuselagePredictor(BaseEstimator):
         sensors : TimeSignals or array_like, shape (n_samples, n_sensors)
             Sensor samples (see :meth:`predict`).
         fuselage : TimeSignals or array_like, shape (n_samples, n_outputs)
-            The measured fuselage motion over the same samples; a :class:`TimeSignals` gives
-            its channels by the model's output names when it has them all.
+            The measured fuselage motion over the same samples; a :class:`TimeSignals` must
+            hold the model's output channels, which are taken by name.
         dt : float, optional
             Sample time (s) of plain-array records, checked against the model's.
 
@@ -291,11 +294,9 @@ class FuselagePredictor(BaseEstimator):
         if isinstance(fuselage, TimeSignals):
             assert model.dt is not None
             check_sample_time(fuselage.dt, model.dt, "fuselage")
-            if set(model.output_names) <= set(fuselage.names):
-                fuselage = fuselage.select(model.output_names).values
-            else:
-                fuselage = fuselage.values
-        y = as_signal_array(fuselage, "fuselage", n_channels=model.n_outputs)
+            y = _by_name(fuselage, model.output_names, "y", "fuselage")
+        else:
+            y = as_signal_array(fuselage, "fuselage", n_channels=model.n_outputs)
         if y.shape[0] != u.shape[0]:
             raise ValidationError(
                 f"fuselage: expected {u.shape[0]} samples like sensors, got {y.shape[0]}"
@@ -308,6 +309,26 @@ class FuselagePredictor(BaseEstimator):
         y_hat, _ = discrete_response(model, u[: u.shape[0] - lead])
         fits = fit_percent(y[lead:], y_hat)
         return dict(zip(model.output_names, map(float, fits), strict=True))
+
+    def score(
+        self,
+        sensors: TimeSignals | ArrayInput,
+        fuselage: TimeSignals | ArrayInput,
+        *,
+        dt: float | None = None,
+    ) -> float:
+        """Mean fit (%) over the outputs, as scikit-learn's ``score``: higher is better.
+
+        Parameters
+        ----------
+        sensors, fuselage, dt
+            As in :meth:`score_outputs`, which gives the fit of each output.
+
+        Returns
+        -------
+        float
+        """
+        return float(np.mean(list(self.score_outputs(sensors, fuselage, dt=dt).values())))
 
     # -------------------------------------------------------------- models and files
     @classmethod
@@ -330,7 +351,11 @@ class FuselagePredictor(BaseEstimator):
             raise ValidationError(
                 "model: expected a discrete-time model (dt set), got continuous time"
             )
-        if isinstance(lead_samples, bool) or not isinstance(lead_samples, int) or lead_samples < 0:
+        if (
+            isinstance(lead_samples, bool)
+            or not isinstance(lead_samples, int | np.integer)
+            or lead_samples < 0
+        ):
             raise ValidationError(
                 f"lead_samples: expected a non-negative integer, got {lead_samples!r}"
             )
@@ -371,6 +396,25 @@ class FuselagePredictor(BaseEstimator):
         from fusevib.prediction.predictor_file import load_predictor
 
         return load_predictor(path)
+
+
+def _by_name(
+    signals: TimeSignals, names: tuple[str, ...], prefix: str, argument: str
+) -> FloatArray:
+    """Take the channels ``names`` of ``signals``, in that order.
+
+    A model fitted on plain arrays has the default names (``u1 ..``, ``y1 ..``): then the
+    channels are taken by position, and their number must match.
+    """
+    if names == default_labels(prefix, len(names)):
+        return as_signal_array(signals.values, argument, n_channels=len(names))
+    missing = [name for name in names if name not in signals.names]
+    if missing:
+        raise ValidationError(
+            f"{argument}: expected the model's channels {', '.join(names)}; missing "
+            f"{', '.join(missing)} (its channels are {', '.join(signals.names)})"
+        )
+    return signals.select(names).values
 
 
 def _common_dt(u: Records, y: Records, dt: float | None) -> float:

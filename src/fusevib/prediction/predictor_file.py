@@ -23,7 +23,8 @@ from typing import TYPE_CHECKING, Any
 
 from fusevib import __version__
 from fusevib.core.exceptions import ValidationError
-from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.estimator import OrderCriterion, SubspaceID
+from fusevib.identification.subspace import SubspaceMethod
 from fusevib.io.atomic import atomic_write_text
 from fusevib.io.models import StoredModel, model_from_dict, model_to_dict
 
@@ -56,7 +57,7 @@ def predictor_to_dict(predictor: FuselagePredictor) -> dict[str, Any]:
     dict
     """
     model = predictor._fitted()
-    estimator = getattr(predictor, "estimator_", None)
+    estimator = getattr(predictor, "estimator_", None) or predictor.estimator
     return {
         "format": FORMAT,
         "tool": f"fusevib {__version__}",
@@ -89,7 +90,7 @@ def save_predictor(predictor: FuselagePredictor, path: str | os.PathLike[str]) -
 def _estimator(content: dict[str, Any], where: str) -> SubspaceID | None:
     """Return the estimator stored in a file of either format."""
     if content["format"] == FORMAT_V1:
-        params = dict(content.get("parameters") or {})
+        params = _mapping(content.get("parameters"), "parameters", where)
         params.pop("lead_samples", None)
         return _subspace(
             {"noise_model": False, "max_order": 30, "feedthrough": True, **params}, where
@@ -99,15 +100,28 @@ def _estimator(content: dict[str, Any], where: str) -> SubspaceID | None:
         return None
     if not isinstance(stored, dict) or stored.get("class") != "SubspaceID":
         raise ValidationError(f"{where}: estimator: expected class 'SubspaceID', got {stored!r}")
-    return _subspace(dict(stored.get("parameters") or {}), where)
+    return _subspace(_mapping(stored.get("parameters"), "estimator.parameters", where), where)
+
+
+def _mapping(value: Any, key: str, where: str) -> dict[str, Any]:
+    """Check that a key of the file holds a JSON object (an empty one when absent)."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise ValidationError(f"{where}: {key}: expected a JSON object, got {value!r}")
+    return dict(value)
 
 
 def _subspace(params: dict[str, Any], where: str) -> SubspaceID:
+    """Build a SubspaceID from stored parameters, tuples and enums restored (they round-trip)."""
     if isinstance(params.get("horizon"), list):
         params["horizon"] = tuple(params["horizon"])
     try:
+        for name, kind in (("method", SubspaceMethod), ("order_criterion", OrderCriterion)):
+            if name in params:
+                params[name] = kind(params[name])
         return SubspaceID(**params)
-    except TypeError as exc:
+    except (TypeError, ValueError) as exc:
         raise ValidationError(f"{where}: estimator parameters: {exc}") from None
 
 
@@ -142,13 +156,14 @@ def load_predictor(path: str | os.PathLike[str]) -> FuselagePredictor:
             raise ValidationError(f"{where}: missing key {key!r}")
     estimator = _estimator(content, where)
     stored = model_from_dict(content["model"], where)
-    try:
-        lead = int(content["lead_samples"])
-        lead_time = float(content["lead_time_s"])
-    except (TypeError, ValueError):
-        raise ValidationError(f"{where}: lead_samples and lead_time_s must be numbers") from None
+    lead, lead_time = content["lead_samples"], content["lead_time_s"]
+    if isinstance(lead, bool) or not isinstance(lead, int) or lead < 0:
+        raise ValidationError(f"{where}: lead_samples: expected an integer >= 0, got {lead!r}")
+    if isinstance(lead_time, bool) or not isinstance(lead_time, int | float):
+        raise ValidationError(f"{where}: lead_time_s: expected a number (s), got {lead_time!r}")
+    fits = _mapping(content.get("fit_percent_training"), "fit_percent_training", where)
     predictor = FuselagePredictor.from_model(stored.model, lead_samples=lead)
     predictor.estimator = estimator
-    predictor.lead_time_s_ = lead_time
-    predictor.fit_percent_ = dict(content.get("fit_percent_training") or {})
+    predictor.lead_time_s_ = float(lead_time)
+    predictor.fit_percent_ = fits
     return predictor

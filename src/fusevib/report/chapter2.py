@@ -392,7 +392,7 @@ def run_chapter2(
         f"sin({w} t): {w} rad/s. "
         f"fusevib follows the equations (steady fuselage amplitude {steady_amp * 1e3:.4f} mm); "
         f"at {text_sine.frequency_hz:g} Hz it would be {steady_amp_10hz * 1e3:.5f} mm "
-        "(`--sine-reading text`).",
+        "(SineReading.TEXT, the other reading the preset offers).",
         f"Eqs. 2.22-2.23 multiply a step-type response by sin({w} t); fusevib evaluates the "
         "Duhamel integral of the sine exactly (steady state plus the free decay that starts it "
         "from rest).",

@@ -30,7 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from fusevib.analysis.aircraft_response import AircraftLoadCase, case_forces, load_nodes
+from fusevib.analysis.aircraft_response import CASES, AircraftLoadCase, case_forces, load_nodes
+from fusevib.core.fuselage import FuselageDOF
 from fusevib.core.signals import TimeSignals
 from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
 from fusevib.identification.metrics import fit_percent
@@ -56,6 +57,8 @@ AIRSPEED_M_S, ALTITUDE_M, DT_S = 25.0, 100.0, 0.005
 TAU_S, NOISE_SNR_DB = 10.0, 40.0
 #: The faster high-pass of the design variant (s).
 FAST_TAU_S = 2.0
+#: The 1 - cos gust: gradient (m), entry time and record length (s).
+GUST_H_M, GUST_START_S, GUST_RECORD_S = 20.0, 2.0, 20.0
 #: The fuselage DOFs vertical gusts move on the mirror-symmetric aircraft, and the others.
 EXCITED = ("z", "rx", "ry")
 NOT_EXCITED = ("x", "y", "rz")
@@ -93,18 +96,24 @@ def run_chapter5(
             Turbulence(severity), duration_s=duration, dt=DT_S, seed=seed, noise_seed=seed + 100
         )
         records[name] = ("turbulence", record)
-    gust = one_minus_cosine_gust(20.0, AIRSPEED_M_S, duration_s=20.0, dt=DT_S, start_s=2.0)
-    records["1-cos gust, H = 20 m (CS 25.341)"] = ("gust", flight.fly(gust, noise_seed=7))
+    gust = one_minus_cosine_gust(
+        GUST_H_M, AIRSPEED_M_S, duration_s=GUST_RECORD_S, dt=DT_S, start_s=GUST_START_S
+    )
+    records[f"1-cos gust, H = {GUST_H_M:g} m (CS 25.341)"] = (
+        "gust",
+        flight.fly(gust, seed=7, noise_seed=7),
+    )
     # The thesis's Ch. 3 forces at five nodes per wing: a step (-10 N / -20 N) and a 10 Hz sine.
     t_forces = np.arange(0.0, 10.0, DT_S)
     points = load_nodes(flight.model)
     point_names = [f"F_{side}{k}" for side in "RL" for k in points]
-    for name, kind, case, seed in (
-        ("step -10 N / -20 N (thesis Ch. 3)", "step", AircraftLoadCase.STEP, 8),
-        ("sine 10 N, 10 Hz (thesis Ch. 3)", "sine", AircraftLoadCase.SINE, 9),
+    for kind, case, seed in (
+        ("step", AircraftLoadCase.STEP, 8),
+        ("sine", AircraftLoadCase.SINE, 9),
     ):
         forces = TimeSignals(t_forces, case_forces(case, t_forces), tuple(point_names))
-        records[name] = (kind, flight.fly(forces, noise_seed=seed))
+        name = f"{CASES[case].label} (thesis Ch. 3)"
+        records[name] = (kind, flight.fly(forces, seed=seed, noise_seed=seed))
     train = records["training: moderate turbulence"][1]
     max_order = 12 if quick else 24  # vertical gusts excite five modes below 25 Hz (10 states)
 
@@ -135,7 +144,7 @@ def run_chapter5(
                 train.fuselage.select(EXCITED).values if outputs is None else outputs,
                 dt=DT_S,
                 output_names=list(EXCITED),
-                output_units=["m", "rad", "rad"],
+                output_units=[FuselageDOF(d).unit for d in EXCITED],
             )
         for warning in caught:
             if not issubclass(warning.category, OrderLimitWarning):
@@ -177,7 +186,7 @@ def run_chapter5(
             {
                 "lead_s": lead * DT_S,
                 "order": chosen.order_,
-                "fit_percent": chosen.score(check.sensors, check.fuselage),
+                "fit_percent": chosen.score_outputs(check.sensors, check.fuselage),
                 "order_at_max_order": capped[id(chosen)],
             }
         )
@@ -197,7 +206,7 @@ def run_chapter5(
             fit_map[dof] = float(value)
         validation.append({"case": name, "kind": kind, "fit_percent": fit_map})
         if name == "moderate turbulence":
-            _turbulence_figure(result, figures_dir, truth, predicted)
+            _turbulence_figure(result, figures_dir, truth, predicted, record.sensors.n_channels)
     untouched = float(
         max(np.max(np.abs(r.fuselage.select(NOT_EXCITED).values)) for _, r in records.values())
     )
@@ -218,8 +227,8 @@ def run_chapter5(
     }
     result.tables.append(
         (
-            "Predictor inputs: the 60 patch voltages, or the 60 deflections rebuilt from them "
-            "(root frame); fit % on records not fitted on",
+            f"Predictor inputs: the {2 * n} patch voltages, or the {2 * n} deflections rebuilt "
+            "from them (root frame); fit % on records not fitted on",
             ["case", "inputs", *EXCITED],
             [
                 [row["case"], label.replace("_", " ")]
@@ -240,10 +249,19 @@ def run_chapter5(
             ],
         )
     )
-    largest_heave = float(max(np.max(np.abs(r.fuselage.channel("z"))) for _, r in records.values()))
+
+    def largest(names: tuple[str, ...]) -> float:
+        return float(
+            max(np.max(np.abs(r.fuselage.select(names).values)) for _, r in records.values())
+        )
+
     moderate = next((v for v in comparison if v["case"] == "moderate turbulence"), None)
     result.notes = [
-        notes.turbulence_note(validation, untouched, largest_heave),
+        notes.turbulence_note(
+            validation,
+            (largest(("x", "y")), largest(("rz",))),
+            (largest(("z",)), largest(("rx", "ry"))),
+        ),
         notes.point_load_note(validation, len(points), len(SPANWISE_GUST_CHANNELS)),
         *notes.variant_notes(
             variants,
@@ -261,7 +279,11 @@ def run_chapter5(
 
 
 def _turbulence_figure(
-    result: ChapterResult, figures_dir: Path, truth: np.ndarray, predicted: np.ndarray
+    result: ChapterResult,
+    figures_dir: Path,
+    truth: np.ndarray,
+    predicted: np.ndarray,
+    n_patches: int,
 ) -> None:
     """Heave and roll predicted against the FE model, first 30 s of moderate turbulence."""
     window = slice(0, int(30.0 / DT_S))
@@ -278,13 +300,13 @@ def _turbulence_figure(
             ("heave z, FE model (mm)", truth[window, 0] * 1e3, "-"),
             ("heave z, predicted (mm)", predicted[window, 0] * 1e3, "--"),
         ],
-        title="Moderate turbulence (not fitted on): fuselage predicted from 60 patches",
+        title=f"Moderate turbulence (not fitted on): fuselage predicted from {n_patches} patches",
         ylabel="mm or mrad",
     )
     result.add_figure(
         figures_dir,
         "ch5_turbulence.png",
-        "Fuselage roll and heave predicted from the 60 patch voltages "
+        f"Fuselage roll and heave predicted from the {n_patches} patch voltages "
         "(high-passed, noisy), against the FE model, in turbulence it was not fitted on.",
         fig,
     )
@@ -345,7 +367,7 @@ def _variants(
         5.0 * rng.standard_normal((4 * n_samples, len(point_names))),
         tuple(point_names),
     )
-    points = flight.fly(forces, noise_seed=12)
+    points = flight.fly(forces, seed=12, noise_seed=12)
     point_v, point_f = points.sensors.values, points.fuselage.select(EXCITED).values
     mixed = fit_variant([train_v, point_v], outputs=[train_f, point_f])
     out["trained_with_point_forces"] = {

@@ -16,8 +16,9 @@ GOOD_FIT_PERCENT = 90.0
 #: A change of fit (percentage points) at most this large is small: a lead "costs little", a
 #: design change "barely changes" the fits, inputs give "no consistent gain".
 SMALL_CHANGE_POINTS = 2.0
-#: Motion below this fraction of the largest heave (m against m, rad against m) is zero: the
-#: round-off of the modal model, not a response.
+#: Motion below this fraction of the largest motion of its kind (a translation against the
+#: largest heave, a rotation against the largest roll or pitch) is zero: the round-off of the
+#: modal model, not a response.
 ROUND_OFF = 1e-6
 
 
@@ -31,9 +32,15 @@ def quality(fits: Iterable[float]) -> str:
 
 
 def turbulence_note(
-    validation: Sequence[Mapping[str, Any]], untouched: float, largest_heave_m: float
+    validation: Sequence[Mapping[str, Any]],
+    untouched: tuple[float, float],
+    largest: tuple[float, float],
 ) -> str:
-    """Report the worst turbulence fit, and whether the unexcited DOFs stayed at zero."""
+    """Report the worst turbulence fit, and whether the unexcited DOFs stayed at zero.
+
+    ``untouched`` is the largest fore-aft or side motion (m) and yaw (rad); ``largest`` the
+    largest heave (m) and roll or pitch (rad), over the records.
+    """
     fits = [
         value
         for row in validation
@@ -41,14 +48,15 @@ def turbulence_note(
         for value in row["fit_percent"].values()
         if value is not None
     ]
-    zero = untouched < ROUND_OFF * largest_heave_m
+    zero = all(value < ROUND_OFF * scale for value, scale in zip(untouched, largest, strict=True))
     verdict = "is zero to round-off" if zero else "is not zero (the aircraft is not symmetric?)"
     return (
         f"Fit on turbulence it was not fitted on is at least {min(fits):.1f} % on every DOF the "
         f"gusts move (heave, roll, pitch): predicted {quality(fits)} (at least "
         f"{GOOD_FIT_PERCENT:g} % is well). Fore-aft, side and yaw motion under vertical gusts "
-        f"on the symmetric aircraft {verdict} (largest value {untouched:.1e}, against "
-        f"{largest_heave_m:.1e} m of heave); no fit is claimed for them."
+        f"on the symmetric aircraft {verdict} (largest {untouched[0]:.1e} m and "
+        f"{untouched[1]:.1e} rad, against {largest[0]:.1e} m of heave and {largest[1]:.1e} rad "
+        "of roll or pitch); no fit is claimed for them."
     )
 
 

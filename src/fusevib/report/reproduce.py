@@ -43,7 +43,8 @@ class Chapter:
     stage : str
         Its name in a failure message.
     title, intro : str
-        Its section heading and first paragraph in ``report.html``.
+        Its section heading and first paragraph in ``report.html``; ``{name}`` fields are
+        filled from :func:`_facts`, the models' own values.
     run : callable
         ``run(figures_dir, quick=..., progress=...) -> ChapterResult``.
     thesis : bool
@@ -65,7 +66,7 @@ CHAPTERS = (
         "ch2_lumped",
         "chapter 2 (lumped model)",
         "Chapter 2: the 3-DOF lumped model",
-        "Three point masses (wing, fuselage, wing) on springs, with 5 % modal damping "
+        "Three point masses (wing, fuselage, wing) on springs, with {damping_percent:g} % modal damping "
         "(thesis Table 1). Every number the thesis prints for this model, next to fusevib's.",
         run_chapter2,
     ),
@@ -90,9 +91,9 @@ CHAPTERS = (
     Chapter(
         "ch5_predictor",
         "chapter 5 (predictor under turbulence)",
-        "Chapter 5 and beyond: the fuselage predicted from 60 wing patches",
+        "Chapter 5 and beyond: the fuselage predicted from {patches} wing patches",
         "The thesis's static wing cases; then the FE aircraft in turbulence and a 1-cos "
-        "gust, 30 PVDF patches per wing with a high-pass charge amplifier and noise, and "
+        "gust, {patches_per_wing} PVDF patches per wing with a high-pass charge amplifier and noise, and "
         "a predictor fitted on one turbulence record and validated on records it never "
         "saw, with its inputs, lead time and design alternatives compared.",
         run_chapter5,
@@ -120,6 +121,21 @@ def _stage(
         return run(figures, quick=quick, progress=progress)
     except Exception as exc:
         raise StageError(f"stage {name!r} failed: {type(exc).__name__}: {exc}") from exc
+
+
+def _facts() -> dict[str, float]:
+    """Return the models' values that the chapters' titles and introductions quote."""
+    from fusevib.analysis.modal import modal_analysis
+    from fusevib.io.aircraft_file import default_aircraft
+    from fusevib.presets import thesis_3dof
+
+    patches = default_aircraft().wing.n_elements  # one patch per element
+    ratios = modal_analysis(thesis_3dof().model).damping_ratios  # the same on every mode
+    return {
+        "damping_percent": round(100 * float(ratios.mean()), 6),
+        "patches_per_wing": patches,
+        "patches": 2 * patches,
+    }
 
 
 def _section(title: str, intro: str, chapter: ChapterResult) -> tuple[str, str]:
@@ -185,6 +201,7 @@ def run_reproduce(
     try:
         figures = staging / "figures"
         figures.mkdir()
+        facts = _facts()
         results: dict[str, ChapterResult] = {}
         for chapter in CHAPTERS:
             results[chapter.key] = _stage(chapter.stage, chapter.run, figures, quick, progress)
@@ -207,7 +224,10 @@ def run_reproduce(
         }
         atomic_write_text(staging / "metrics.json", json.dumps(metrics, indent=2) + "\n")
         sections = [
-            _section(chapter.title, chapter.intro, results[chapter.key]) for chapter in CHAPTERS
+            _section(
+                chapter.title.format(**facts), chapter.intro.format(**facts), results[chapter.key]
+            )
+            for chapter in CHAPTERS
         ]
         sections.append(benchmark_section())
         document = html.page(

@@ -16,8 +16,21 @@ of the recorded sensors, the fuselage's motion, the loads and the disturbance:
    :func:`fusevib.sensing.piezo.wing_patch_voltages`);
 3. the measurement chain (high-pass, gain, noise, ADC) gives the recorded voltages.
 
-The aircraft is held on its supports (the thesis's springs): this is a flight's loads on a
-restrained aircraft, not free-flight dynamics; a fixed fuselage, which cannot move, is refused.
+What it leaves out, so far (see the notes of :func:`fusevib.loads.aero.strip_lift`):
+
+- **Free flight.** The aircraft is held on its elastic supports (the thesis's springs): these
+  are a flight's gust loads on a restrained aircraft. A fixed fuselage cannot move, and on
+  free supports nothing would restrain the rigid-body modes (no flight mechanics, no
+  aerodynamic stiffness); both are refused.
+- **Motion-induced aerodynamics.** The lift comes from the gust alone: the wing's own velocity
+  does not change its angle of attack, so there is no aerodynamic damping of heave, roll or
+  wing bending, only the aircraft's structural damping. For the default UAV at 25 m/s the
+  quasi-steady aerodynamic damping of wing bending would be of the order of ``rho V a c /
+  (4 omega m')``, many times its 5 % structural damping: resonant responses are overstated.
+- **Axes and signs.** The FE model's axes are x forward, y toward the right wing tip, z up
+  (:mod:`fusevib.structure.fe.aircraft_model`); ``rx`` is positive when the right wing goes up,
+  ``ry`` positive nose down. The gust ``w`` is positive down and ``p`` positive when it lifts
+  the left wing (MIL-F-8785C body axes), so a positive ``p`` gives a negative ``rx``.
 """
 
 from __future__ import annotations
@@ -53,9 +66,10 @@ from fusevib.structure.fe.aircraft_model import AircraftModel
 DEFAULT_CHAIN = MeasurementChain(time_constant_s=10.0, snr_db=40.0)
 #: Word mixed into a flight's seed to derive its sensor-noise seed (an independent stream).
 NOISE_STREAM = 0x5E5
-#: Arrays of one flight per sample and per channel or state, counting the copies between the
-#: stages (loads, simulated outputs, states, recorded and open-circuit voltages, the record).
-COPIES_PER_VALUE = 2
+#: Copies of a flight's arrays alive at its peak, per sample and channel (loads, the modal
+#: forcing, simulated outputs, recorded and open-circuit voltages, the record): the peak that
+#: ``tracemalloc`` measures stays below the estimate (tests/scenario/test_flight.py).
+COPIES_PER_VALUE = 3
 
 Disturbance = Turbulence | DiscreteGust | TimeSignals
 
@@ -106,23 +120,28 @@ class Flight:
     lift_curve_slope_per_rad: float = 2.0 * math.pi
 
     def __post_init__(self) -> None:
-        """Check the aircraft (elastic or free supports), the flight condition, ``n_modes``, ``chain``."""
+        """Check the aircraft (elastic supports), the flight condition, ``n_modes``, ``chain``."""
         if not isinstance(self.aircraft, AircraftConfig):
             raise ValidationError(
                 f"aircraft: expected an AircraftConfig (fusevib.default_aircraft() or "
                 f"fusevib.read_aircraft(path)), got {type(self.aircraft).__name__}"
             )
-        if self.aircraft.supports.kind is SupportKind.FIXED:
+        kind = self.aircraft.supports.kind
+        if kind is not SupportKind.ELASTIC:
+            why = (
+                "the fuselage cannot move"
+                if kind is SupportKind.FIXED
+                else "nothing restrains its rigid-body modes without flight mechanics, which "
+                "fusevib does not model yet"
+            )
             raise ValidationError(
-                "aircraft: its supports are 'fixed', so the fuselage cannot move; fly it on "
-                "'elastic' or 'free' supports"
+                f"aircraft: its supports are {kind.value!r}, so {why}; fly it on 'elastic' supports"
             )
         as_scalar(self.airspeed_m_s, "airspeed_m_s", positive=True, unit="m/s")
         as_scalar(self.altitude_m, "altitude_m", nonnegative=True, unit="m")
         as_scalar(self.air_density_kg_m3, "air_density_kg_m3", positive=True, unit="kg/m^3")
         as_scalar(self.lift_curve_slope_per_rad, "lift_curve_slope_per_rad", positive=True)
-        if isinstance(self.n_modes, bool) or not isinstance(self.n_modes, int) or self.n_modes < 1:
-            raise ValidationError(f"n_modes: expected a positive integer, got {self.n_modes!r}")
+        _check_count(self.n_modes, "n_modes", minimum=1)
         if not isinstance(self.chain, MeasurementChain):
             raise ValidationError(
                 f"chain: expected a MeasurementChain, got {type(self.chain).__name__}"
@@ -188,15 +207,16 @@ class Flight:
         plant = self._plant
         system = plant.system
         per_sample = (
-            len(plant.load_names)  # nodal loads
+            3 * len(plant.load_names)  # nodal loads, and the simulation's pairs [u[k], u[k+1]]
             + 6  # gust velocities
-            + system.n_states
+            + 2 * system.n_states  # the modal forcing (complex)
             + system.n_outputs  # fuselage and open-circuit voltages
             + 2 * len(self.sensor_names)  # recorded voltages, and the chain's work array
         )
         check_memory(
             8.0 * COPIES_PER_VALUE * per_sample * n_samples,
-            f"{n_samples} samples of {per_sample} channels and states",
+            f"duration_s, dt: {n_samples} samples of {per_sample} channels and states",
+            advice="a larger dt or a shorter duration_s",
         )
 
     def loads(
@@ -205,7 +225,7 @@ class Flight:
         *,
         duration_s: float | None = None,
         dt: float | None = None,
-        seed: int = 0,
+        seed: int,
     ) -> tuple[TimeSignals, TimeSignals | None]:
         """Nodal lift (N) for a disturbance, and the gust velocities it came from.
 
@@ -215,8 +235,8 @@ class Flight:
             See :meth:`fly`.
         duration_s, dt : float, optional
             Record length and sample time (s), for a :class:`Turbulence` or :class:`DiscreteGust`.
-        seed : int, default 0
-            Seed of the turbulence.
+        seed : int
+            Seed of the turbulence (not used by the other disturbances).
 
         Returns
         -------
@@ -285,7 +305,7 @@ class Flight:
         *,
         duration_s: float | None = None,
         dt: float | None = None,
-        seed: int = 0,
+        seed: int,
         noise_seed: int | None = None,
     ) -> FlightRecord:
         """Fly through ``disturbance``, from rest: sensors, fuselage, loads and gust.
@@ -300,19 +320,23 @@ class Flight:
         duration_s, dt : float, optional
             Record length and sample time (s); needed for Turbulence and DiscreteGust, left
             out for TimeSignals, which bring their own.
-        seed : int, default 0
-            Seed of the turbulence.
+        seed : int
+            Seed of the flight (non-negative): of the turbulence and, unless ``noise_seed`` is
+            given, of the sensor noise (an independent stream derived from it). Given, so that
+            two flights never share a noise realisation by accident.
         noise_seed : int, optional
-            Seed of the sensor noise; by default one derived from ``seed`` (an independent
-            stream).
+            Seed of the sensor noise instead (non-negative).
 
         Returns
         -------
         FlightRecord
         """
+        _check_count(seed, "seed", minimum=0)
+        if noise_seed is not None:
+            _check_count(noise_seed, "noise_seed", minimum=0)
         loads, gust = self.loads(disturbance, duration_s=duration_s, dt=dt, seed=seed)
         step = loads.dt
-        outputs = simulate(self.discrete_system(step), loads).outputs
+        outputs = simulate(self.discrete_system(step), loads, states=False).outputs
         n_fuselage = len(FUSELAGE_DOFS)
         voltages = outputs.values[:, n_fuselage:]
         chain = replace(self.chain, seed=_noise_seed(seed) if noise_seed is None else noise_seed)
@@ -338,6 +362,13 @@ class Flight:
                 "disturbance": _describe(disturbance),
             },
         )
+
+
+def _check_count(value: object, name: str, *, minimum: int) -> None:
+    """Refuse anything but an integer (numpy's included) of at least ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
+        kind = "a positive integer" if minimum == 1 else f"an integer >= {minimum}"
+        raise ValidationError(f"{name}: expected {kind}, got {value!r}")
 
 
 def _samples(duration_s: float, dt: float) -> int:
