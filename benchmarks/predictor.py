@@ -75,12 +75,17 @@ def main() -> None:
     system = control.ss(model.A, model.B, model.C, model.D, 1e-3)
     forced = best_of(lambda: control.forced_response(system, U=u[:20_000].T)) * N_SAMPLES / 20_000
 
-    predictor.reset()
-    latencies = np.empty(20_000)
-    for k in range(latencies.size):
-        start = time.perf_counter_ns()
-        predictor.step(u[k])
-        latencies[k] = time.perf_counter_ns() - start
+    def step_latencies(check: bool) -> np.ndarray:
+        predictor.reset()
+        out = np.empty(20_000)
+        for k in range(out.size):
+            start = time.perf_counter_ns()
+            predictor.step(u[k], check=check)
+            out[k] = time.perf_counter_ns() - start
+        return out
+
+    latencies = step_latencies(check=True)  # the default: shape and finite values checked
+    unchecked = step_latencies(check=False)  # the documented opt-out for a hot loop
     y_stream = np.empty((2000, N_OUTPUTS))
     predictor.reset()
     for k in range(2000):
@@ -102,7 +107,10 @@ def main() -> None:
     stream = (
         f"streaming `step`: median {np.median(latencies) / 1000:.1f} us, 99th percentile "
         f"{np.percentile(latencies, 99) / 1000:.1f} us per sample "
-        f"({1e9 / np.median(latencies):,.0f} samples/s); stream vs batch max difference {agreement:.1e}"
+        f"({1e9 / np.median(latencies):,.0f} samples/s) with its input checked; "
+        f"`step(check=False)`: median {np.median(unchecked) / 1000:.1f} us, 99th percentile "
+        f"{np.percentile(unchecked, 99) / 1000:.1f} us; stream vs batch max difference "
+        f"{agreement:.1e}"
     )
     print(stream)
     if args.record:

@@ -14,6 +14,7 @@ Use it on a batch (:meth:`~FuselagePredictor.predict`) or one sample at a time o
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 
@@ -233,9 +234,10 @@ class FuselagePredictor(BaseEstimator):
         sample : array_like, shape (n_sensors,)
             The sensors at this instant, in the model's input order and units.
         check : bool, default True
-            Check the sample's shape and that it is finite. ``check=False`` skips this (about
-            a microsecond per call) for a hot loop whose samples are known good: a wrong
-            shape then raises numpy's error or broadcasts, and NaN propagates into the state.
+            Check the sample's shape and that it is finite. ``check=False`` skips this for a
+            hot loop whose samples are known good (``benchmarks/predictor.py`` measures both):
+            a wrong shape then raises numpy's error or broadcasts, and NaN propagates into the
+            state.
 
         Returns
         -------
@@ -243,19 +245,21 @@ class FuselagePredictor(BaseEstimator):
             The fuselage ``lead_samples_`` ahead.
         """
         if check:
-            self._fitted()
+            if not hasattr(self, "_system"):
+                self._fitted()
             values = np.asarray(sample, dtype=float)
             if values.shape != (self._buffer.size - self._n,):
                 raise DimensionError(
                     f"sample: expected shape ({self._buffer.size - self._n},), one value per "
                     f"sensor, got shape {values.shape}"
                 )
-            if not np.all(np.isfinite(values)):
-                bad = int(np.flatnonzero(~np.isfinite(values))[0])
-                raise ValidationError(
-                    f"sample: expected finite values, got {values[bad]} for sensor "
-                    f"{self.model_.input_names[bad]!r}"
-                )
+            if not math.isfinite(values.sum()):  # one sum; the element check only then
+                bad = np.flatnonzero(~np.isfinite(values))
+                if bad.size:
+                    raise ValidationError(
+                        f"sample: expected finite values, got {values[bad[0]]} for sensor "
+                        f"{self.model_.input_names[bad[0]]!r}"
+                    )
             sample = values
         buffer = self._buffer
         buffer[: self._n] = self._state
