@@ -333,12 +333,37 @@ class SubspaceID(BaseEstimator):
         return self.model_
 
     def predict(self, u: ArrayInput, *, x0: ArrayInput | None = None) -> FloatArray:
-        """Simulate the outputs for inputs ``u`` (n_samples, n_inputs), from ``x0`` (default 0)."""
+        """Simulate the identified model's outputs for inputs ``u``.
+
+        Parameters
+        ----------
+        u : array_like, shape (n_samples, n_inputs)
+            Inputs, in the data's units.
+        x0 : array_like, shape (n_states,), optional
+            Initial state; zero by default.
+
+        Returns
+        -------
+        ndarray, shape (n_samples, n_outputs)
+        """
         y_hat, _ = discrete_response(self._fitted(), u, x0)
         return y_hat
 
     def score(self, u: ArrayInput, y: ArrayInput) -> float:
-        """Mean simulation fit (%) over the outputs, from zero initial state."""
+        """Return the mean simulation fit (%) over the outputs, from zero initial state.
+
+        Parameters
+        ----------
+        u : array_like, shape (n_samples, n_inputs)
+            Inputs.
+        y : array_like, shape (n_samples, n_outputs)
+            Measured outputs.
+
+        Returns
+        -------
+        float
+            ``100 (1 - ||y - yhat|| / ||y - mean(y)||)``, averaged over the outputs.
+        """
         return float(np.mean(fit_percent(y, self.predict(u))))
 
 

@@ -8,8 +8,16 @@ half the distance to each neighbour, and the whole half-distance at the ends). A
 
 with ``rho`` the air density, ``V`` the airspeed and ``a`` the lift-curve slope (1/rad,
 2 pi for a thin aerofoil). Quasi-steady: no lift lag (Kussner/Wagner) and no spanwise
-induced-velocity (downwash) correction; both reduce the loads at gust frequencies with reduced
-frequency ``omega c / (2 V)`` above about 0.05, so these loads are upper bounds there.
+induced-velocity (downwash) correction; both reduce the gust loads at reduced frequencies
+``omega c / (2 V)`` above about 0.05.
+
+What this leaves out matters more than those: the strip's own motion. A wing moving up at
+``dz/dt`` meets the air at ``-dz/dt / V`` less incidence, which is a lift against the motion,
+an aerodynamic damping. Here the lift comes from the gust alone, so a structure driven by
+these loads has only its structural damping; its resonant response is overstated, and the
+loads are not upper bounds of the response they cause. The strips also start at the first
+wing node: the strip between the root and that node, ``1 / n_elements`` of the span, carries
+no lift.
 
 The spanwise variation of a vertical turbulence field follows MIL-F-8785C's rotational gust:
 ``p_g = dw_g / dy``, so the (downward, body-axis) gust at span station ``y`` (m, positive
@@ -85,6 +93,13 @@ def strips_at_nodes(span_positions_m: ArrayInput, chord_m: float | ArrayInput) -
 
 def spanwise_vertical_gust(turbulence: TimeSignals, span_positions_m: ArrayInput) -> FloatArray:
     """Downward gust ``w + p y`` (m/s) at each span station, from turbulence with ``w``, ``p``.
+
+    Parameters
+    ----------
+    turbulence : TimeSignals
+        With channels ``w`` (m/s, positive down) and ``p`` (rad/s), among others.
+    span_positions_m : array_like, shape (n_stations,)
+        Span stations ``y`` (m, positive to the right).
 
     Returns
     -------

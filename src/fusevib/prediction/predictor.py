@@ -218,7 +218,13 @@ class FuselagePredictor(BaseEstimator):
         return y_hat
 
     def reset(self, x0: ArrayInput | None = None) -> None:
-        """Start streaming from state ``x0`` (n_states,), zero by default."""
+        """Start streaming (:meth:`step`) from a state.
+
+        Parameters
+        ----------
+        x0 : array_like, shape (n_states,), optional
+            The model's state; zero (rest) by default.
+        """
         model = self._fitted()
         self._state = (
             np.zeros(model.n_states)

@@ -195,7 +195,17 @@ class Flight:
         return {}
 
     def discrete_system(self, dt: float) -> StateSpaceModel:
-        """:attr:`system` discretised exactly for loads held over each sample of ``dt`` s."""
+        """Return :attr:`system` discretised exactly for loads held over each sample.
+
+        Parameters
+        ----------
+        dt : float
+            Sample time (s). Each one is computed once and kept.
+
+        Returns
+        -------
+        StateSpaceModel
+        """
         step = as_scalar(dt, "dt", positive=True, unit="s")
         if step not in self._discrete:
             self._discrete[step] = discretize(self.system, step, Hold.ZOH)
@@ -209,7 +219,7 @@ class Flight:
         per_sample = (
             3 * len(plant.load_names)  # nodal loads, and the simulation's pairs [u[k], u[k+1]]
             + 6  # gust velocities
-            + 2 * system.n_states  # the modal forcing (complex)
+            + 6 * system.n_states  # the forcing, its modal (complex) scan, the state history
             + system.n_outputs  # fuselage and open-circuit voltages
             + 2 * len(self.sensor_names)  # recorded voltages, and the chain's work array
         )
@@ -336,7 +346,10 @@ class Flight:
             _check_count(noise_seed, "noise_seed", minimum=0)
         loads, gust = self.loads(disturbance, duration_s=duration_s, dt=dt, seed=seed)
         step = loads.dt
-        outputs = simulate(self.discrete_system(step), loads, states=False).outputs
+        # With the states: the exact kernel the library's identification runs on (the
+        # outputs-only scan is 3x faster, but differs by 1e-15, which can tip an automatic
+        # order choice; the report's numbers stay those of this kernel).
+        outputs = simulate(self.discrete_system(step), loads).outputs
         n_fuselage = len(FUSELAGE_DOFS)
         voltages = outputs.values[:, n_fuselage:]
         chain = replace(self.chain, seed=_noise_seed(seed) if noise_seed is None else noise_seed)
