@@ -130,7 +130,7 @@ def test_predictor_fit_and_eval_on_flight_records(flights: list[Path], tmp_path:
         (["--turbulence", "light", "--altitude", "5000"], "--altitude: expected 3.048 m"),
         (["--turbulence", "severe", "--n-modes", "0"], "--n-modes: expected a positive integer"),
         (["--turbulence", "light", "--layout", "missing.toml"], "--layout:"),
-        (["--gust", "10", "--seed", "-1"], "--seed: expected an integer >= 0, got -1"),
+        (["--gust", "10", "--seed", "-1"], "--seed: expected a non-negative integer, got -1"),
         (["--gust", "10", "--gust-start", "5"], "--gust-start: the gust starts at 5.0 s"),
     ],
 )

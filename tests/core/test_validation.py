@@ -78,3 +78,24 @@ def test_labels():
         as_labels("ab", "names")
     with pytest.raises(ValidationError, match="unknown name 'z'; expected one of: a, b"):
         index_of(("a", "b"), "z", "dof")
+
+
+def test_as_count_and_as_enum_name_the_argument() -> None:
+    import enum
+
+    from fusevib.core.validation import as_count, as_enum
+
+    assert as_count(np.int64(3), "n", minimum=1) == 3
+    with pytest.raises(ValidationError, match="n: expected a positive integer, got 0"):
+        as_count(0, "n", minimum=1)
+    with pytest.raises(ValidationError, match="seed: expected a non-negative integer, got True"):
+        as_count(True, "seed")
+    with pytest.raises(ValidationError, match=r"k: expected an integer >= 4, got 2\.0"):
+        as_count(2.0, "k", minimum=4)
+
+    class Colour(enum.Enum):
+        RED = "red"
+
+    assert as_enum("red", Colour, "colour") is Colour.RED
+    with pytest.raises(ValidationError, match="colour: expected one of 'red', got 'blue'"):
+        as_enum("blue", Colour, "colour")

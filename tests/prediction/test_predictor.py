@@ -247,7 +247,7 @@ def test_a_fitted_predictor_pickles(fitted: FuselagePredictor, records) -> None:
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        ({"lead_samples": 2.7}, r"lead_samples: expected an integer >= 0, got 2\.7"),
+        ({"lead_samples": 2.7}, r"lead_samples: expected a non-negative integer, got 2\.7"),
         ({"fit_percent_training": [1, 2]}, "fit_percent_training: expected a JSON object"),
         ({"estimator": {"class": "SubspaceID", "parameters": [1]}}, "estimator.parameters"),
         ({"estimator": {"class": "SubspaceID", "parameters": {"ordr": 3}}}, "estimator param"),

@@ -174,10 +174,13 @@ def test_the_readers_of_the_cli_read_a_flight_file(tmp_path, held_gust: FlightRe
             r"duration_s, dt: 10000000001 samples of .* choose a larger dt or a shorter duration_s",
         ),
         (lambda f: f.fly(Turbulence(), duration_s=1e-3, dt=DT_S, seed=0), "dt: expected at most"),
-        (lambda f: f.fly(Turbulence(), duration_s=1.0, dt=DT_S, seed=-1), "seed: expected an"),
+        (
+            lambda f: f.fly(Turbulence(), duration_s=1.0, dt=DT_S, seed=-1),
+            "seed: expected a non-negative integer, got -1",
+        ),
         (
             lambda f: f.fly(Turbulence(), duration_s=1.0, dt=DT_S, seed=1, noise_seed=1.5),
-            r"noise_seed: expected an integer >= 0, got 1\.5",
+            r"noise_seed: expected a non-negative integer, got 1\.5",
         ),
         (
             lambda f: f.fly(DiscreteGust(20.0, start_s=5.0), duration_s=2.0, dt=DT_S, seed=0),

@@ -32,7 +32,14 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.core.recursion import OutputPropagator, propagate, propagate_outputs
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_signal_array, as_vector
+from fusevib.core.validation import (
+    ArrayInput,
+    FloatArray,
+    as_enum,
+    as_scalar,
+    as_signal_array,
+    as_vector,
+)
 
 
 class Hold(enum.Enum):
@@ -54,13 +61,7 @@ class HoldMatrices:
 
 def as_hold(value: Hold | str) -> Hold:
     """``value`` as a :class:`Hold` (``Hold.FOH`` or ``"foh"``); an error naming ``hold``."""
-    if isinstance(value, Hold):
-        return value
-    try:
-        return Hold(value)
-    except ValueError:
-        allowed = ", ".join(repr(h.value) for h in Hold)
-        raise ValidationError(f"hold: expected one of {allowed}, got {value!r}") from None
+    return as_enum(value, Hold, "hold")
 
 
 def hold_matrices(A: FloatArray, B: FloatArray, dt: float, hold: Hold | str) -> HoldMatrices:

@@ -7,15 +7,18 @@ the expected shape or range, and what it got.
 
 from __future__ import annotations
 
+import enum
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any, cast
+from typing import Any, TypeVar, cast
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
 from fusevib.core.exceptions import DimensionError, ValidationError
+
+_E = TypeVar("_E", bound=enum.Enum)
 
 FloatArray = NDArray[np.float64]
 #: Anything numpy converts to an array (lists, tuples, arrays, scalars).
@@ -187,6 +190,27 @@ def as_scalar(
     if nonnegative and number < 0.0:
         raise ValidationError(f"{name}: expected a non-negative number, got {number}{suffix}")
     return number
+
+
+def as_count(value: Any, name: str, *, minimum: int = 0) -> int:
+    """Convert ``value`` to an int (numpy's too, never a bool) of at least ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
+        kind = {0: "a non-negative integer", 1: "a positive integer"}.get(
+            minimum, f"an integer >= {minimum}"
+        )
+        raise ValidationError(f"{name}: expected {kind}, got {value!r}")
+    return int(value)
+
+
+def as_enum(value: Any, kind: type[_E], name: str) -> _E:
+    """Return ``value`` as a member of the enum ``kind``, given as a member or by its value."""
+    if isinstance(value, kind):
+        return value
+    try:
+        return kind(value)
+    except ValueError:
+        allowed = ", ".join(repr(member.value) for member in kind)
+        raise ValidationError(f"{name}: expected one of {allowed}, got {value!r}") from None
 
 
 def as_labels(value: Iterable[Any], name: str, *, length: int | None = None) -> tuple[str, ...]:

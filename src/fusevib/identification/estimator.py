@@ -11,14 +11,14 @@ from __future__ import annotations
 import enum
 import warnings
 from collections.abc import Sequence
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 
 from fusevib.core.base import BaseEstimator, check_is_fitted
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import ArrayInput, FloatArray, as_scalar
+from fusevib.core.validation import ArrayInput, FloatArray, as_count, as_enum, as_scalar
 from fusevib.identification.experiments import Experiments, as_experiments
 from fusevib.identification.initial_state import estimate_initial_state
 from fusevib.identification.metrics import fit_percent
@@ -65,22 +65,6 @@ def _order_grid(largest: int) -> list[int]:
     while grid[-1] < largest:
         grid.append(min(largest, max(grid[-1] + 1, round(grid[-1] * 1.25))))
     return grid
-
-
-def _enum(value: Any, kind: type[enum.Enum], name: str) -> Any:
-    if isinstance(value, kind):
-        return value
-    try:
-        return kind(value)
-    except ValueError:
-        allowed = ", ".join(repr(v.value) for v in kind)
-        raise ValidationError(f"{name}: expected one of {allowed}, got {value!r}") from None
-
-
-def _positive_int(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
-        raise ValidationError(f"{name}: expected a positive integer, got {value!r}")
-    return int(value)
 
 
 class SubspaceID(BaseEstimator):
@@ -156,10 +140,10 @@ class SubspaceID(BaseEstimator):
     def _checked(
         self,
     ) -> tuple[int | None, SubspaceMethod, int | None, int | None, int, OrderCriterion]:
-        order = None if self.order == "auto" else _positive_int(self.order, "order")
-        method = _enum(self.method, SubspaceMethod, "method")
-        criterion = _enum(self.order_criterion, OrderCriterion, "order_criterion")
-        max_order = _positive_int(self.max_order, "max_order")
+        order = None if self.order == "auto" else as_count(self.order, "order", minimum=1)
+        method = as_enum(self.method, SubspaceMethod, "method")
+        criterion = as_enum(self.order_criterion, OrderCriterion, "order_criterion")
+        max_order = as_count(self.max_order, "max_order", minimum=1)
         if self.horizon is None:
             past = future = None
         elif isinstance(self.horizon, tuple | list):
@@ -167,10 +151,10 @@ class SubspaceID(BaseEstimator):
                 raise ValidationError(
                     f"horizon: expected an int or (past, future), got {self.horizon!r}"
                 )
-            past = _positive_int(self.horizon[0], "horizon (past)")
-            future = _positive_int(self.horizon[1], "horizon (future)")
+            past = as_count(self.horizon[0], "horizon (past)", minimum=1)
+            future = as_count(self.horizon[1], "horizon (future)", minimum=1)
         else:
-            past = future = _positive_int(self.horizon, "horizon")
+            past = future = as_count(self.horizon, "horizon", minimum=1)
         for flag in ("feedthrough", "noise_model", "estimate_x0", "stable"):
             if not isinstance(getattr(self, flag), bool | np.bool_):
                 raise ValidationError(

@@ -10,15 +10,13 @@ r in rad/s), which :func:`fusevib.loads.aero.spanwise_vertical_gust` spreads ove
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
-from typing import TypeVar
 
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
-from fusevib.core.validation import as_scalar
+from fusevib.core.validation import as_enum, as_scalar
 from fusevib.loads.gusts import GustDirection, one_minus_cosine_gust
 from fusevib.loads.turbulence import (
     Severity,
@@ -28,8 +26,6 @@ from fusevib.loads.turbulence import (
     generate,
     low_altitude_field,
 )
-
-_E = TypeVar("_E", bound=enum.Enum)
 
 
 @dataclass(frozen=True)
@@ -57,7 +53,7 @@ class Turbulence:
             ("model", SpectrumModel),
             ("specification", Specification),
         ):
-            object.__setattr__(self, name, _member(getattr(self, name), kind, name))
+            object.__setattr__(self, name, as_enum(getattr(self, name), kind, name))
 
     def field(
         self, *, altitude_m: float, airspeed_m_s: float, wingspan_m: float
@@ -147,7 +143,7 @@ class DiscreteGust:
             as_scalar(self.amplitude_m_s, "amplitude_m_s", positive=True, unit="m/s")
         as_scalar(self.start_s, "start_s", nonnegative=True, unit="s")
         as_scalar(self.alleviation, "alleviation", positive=True)
-        object.__setattr__(self, "direction", _member(self.direction, GustDirection, "direction"))
+        object.__setattr__(self, "direction", as_enum(self.direction, GustDirection, "direction"))
 
     def sample(
         self, *, altitude_m: float, airspeed_m_s: float, duration_s: float, dt: float
@@ -187,14 +183,3 @@ class DiscreteGust:
             ("w", "p"),
             ("m/s", "rad/s"),
         )
-
-
-def _member(value: object, kind: type[_E], name: str) -> _E:
-    """``value`` as a member of the enum ``kind`` (given as a member or by its value)."""
-    if isinstance(value, kind):
-        return value
-    try:
-        return kind(value)
-    except ValueError:
-        allowed = ", ".join(repr(member.value) for member in kind)
-        raise ValidationError(f"{name}: expected one of {allowed}, got {value!r}") from None

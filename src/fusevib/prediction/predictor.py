@@ -28,6 +28,7 @@ from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import (
     ArrayInput,
     FloatArray,
+    as_count,
     as_signal_array,
     as_vector,
     default_labels,
@@ -116,9 +117,7 @@ class FuselagePredictor(BaseEstimator):
         -------
         self
         """
-        lead = self.lead_samples
-        if isinstance(lead, bool) or not isinstance(lead, int | np.integer) or lead < 0:
-            raise ValidationError(f"lead_samples: expected a non-negative integer, got {lead!r}")
+        lead = as_count(self.lead_samples, "lead_samples")
         u = gather(sensors, "sensors", dt)
         y = gather(fuselage, "fuselage", dt)
         if len(u.values) != len(y.values):
@@ -361,14 +360,7 @@ class FuselagePredictor(BaseEstimator):
             raise ValidationError(
                 "model: expected a discrete-time model (dt set), got continuous time"
             )
-        if (
-            isinstance(lead_samples, bool)
-            or not isinstance(lead_samples, int | np.integer)
-            or lead_samples < 0
-        ):
-            raise ValidationError(
-                f"lead_samples: expected a non-negative integer, got {lead_samples!r}"
-            )
+        lead_samples = as_count(lead_samples, "lead_samples")
         predictor = cls(lead_samples=lead_samples)
         predictor.model_ = model
         predictor.lead_samples_ = int(lead_samples)

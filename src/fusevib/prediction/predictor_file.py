@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from fusevib import __version__
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.validation import as_count
 from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.io.atomic import atomic_write_text
@@ -157,8 +158,7 @@ def load_predictor(path: str | os.PathLike[str]) -> FuselagePredictor:
     estimator = _estimator(content, where)
     stored = model_from_dict(content["model"], where)
     lead, lead_time = content["lead_samples"], content["lead_time_s"]
-    if isinstance(lead, bool) or not isinstance(lead, int) or lead < 0:
-        raise ValidationError(f"{where}: lead_samples: expected an integer >= 0, got {lead!r}")
+    lead = as_count(lead, f"{where}: lead_samples")
     if isinstance(lead_time, bool) or not isinstance(lead_time, int | float):
         raise ValidationError(f"{where}: lead_time_s: expected a number (s), got {lead_time!r}")
     fits = _mapping(content.get("fit_percent_training"), "fit_percent_training", where)

@@ -47,7 +47,7 @@ from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
 from fusevib.core.memory import check_memory
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
-from fusevib.core.validation import as_scalar
+from fusevib.core.validation import as_count, as_scalar
 from fusevib.loads.aero import (
     SEA_LEVEL_DENSITY,
     spanwise_vertical_gust,
@@ -141,7 +141,7 @@ class Flight:
         as_scalar(self.altitude_m, "altitude_m", nonnegative=True, unit="m")
         as_scalar(self.air_density_kg_m3, "air_density_kg_m3", positive=True, unit="kg/m^3")
         as_scalar(self.lift_curve_slope_per_rad, "lift_curve_slope_per_rad", positive=True)
-        _check_count(self.n_modes, "n_modes", minimum=1)
+        as_count(self.n_modes, "n_modes", minimum=1)
         if not isinstance(self.chain, MeasurementChain):
             raise ValidationError(
                 f"chain: expected a MeasurementChain, got {type(self.chain).__name__}"
@@ -341,9 +341,9 @@ class Flight:
         -------
         FlightRecord
         """
-        _check_count(seed, "seed", minimum=0)
+        as_count(seed, "seed")
         if noise_seed is not None:
-            _check_count(noise_seed, "noise_seed", minimum=0)
+            as_count(noise_seed, "noise_seed")
         loads, gust = self.loads(disturbance, duration_s=duration_s, dt=dt, seed=seed)
         step = loads.dt
         # With the states: the exact kernel the library's identification runs on (the
@@ -375,13 +375,6 @@ class Flight:
                 "disturbance": _describe(disturbance),
             },
         )
-
-
-def _check_count(value: object, name: str, *, minimum: int) -> None:
-    """Refuse anything but an integer (numpy's included) of at least ``minimum``."""
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        kind = "a positive integer" if minimum == 1 else f"an integer >= {minimum}"
-        raise ValidationError(f"{name}: expected {kind}, got {value!r}")
 
 
 def _samples(duration_s: float, dt: float) -> int:
