@@ -58,3 +58,13 @@ def test_errors_name_the_file_and_line(
 def test_a_missing_file_is_named(tmp_path: Path) -> None:
     with pytest.raises(ValidationError, match=r"^file '.*none\.toml' does not exist$"):
         read_layout(tmp_path / "none.toml")
+
+
+def test_a_layout_that_is_not_text_is_named(tmp_path) -> None:
+    binary = tmp_path / "layout.toml"
+    binary.write_bytes(b"h31 = \xff\xfe")
+    with pytest.raises(ValidationError, match=r"^layout\.toml: not UTF-8 text \(byte 6\)"):
+        read_layout(binary)
+    marked = tmp_path / "bom.toml"  # as an editor on Windows writes it
+    marked.write_text("\ufeff" + LAYOUT, encoding="utf-8")
+    assert read_layout(marked).n_patches >= 1

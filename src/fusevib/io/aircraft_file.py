@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.io.text import read_text
 from fusevib.structure.aircraft import (
     AircraftConfig,
     FuselageConfig,
@@ -394,16 +395,8 @@ def read_aircraft(path: str | os.PathLike[str]) -> AircraftConfig:
     AircraftConfig
         The aircraft description.
     """
-    source = Path(path)
-    if not source.is_file():
-        raise ValidationError(f"aircraft file {str(source)!r} does not exist")
-    try:
-        text = source.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise ValidationError(
-            f"{source.name}: not UTF-8 text (byte {exc.start}); expected an aircraft TOML file"
-        ) from None
-    return parse_aircraft(text, source=source.name)
+    text = read_text(path, kind="aircraft file", expected="an aircraft TOML file")
+    return parse_aircraft(text, source=Path(path).name)
 
 
 def default_aircraft() -> AircraftConfig:

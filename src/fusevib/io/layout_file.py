@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.io.text import read_text
 from fusevib.sensing.piezo import PatchLayout
 
 SHARED_KEYS = ("h31", "h_s", "h_b")
@@ -53,14 +54,7 @@ def read_layout(path: str | os.PathLike[str]) -> PatchLayout:
         The patches, in the file's order.
     """
     source = Path(path)
-    if not source.is_file():
-        raise ValidationError(f"file {str(source)!r} does not exist")
-    try:
-        text = source.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise ValidationError(
-            f"{source.name}: not UTF-8 text (byte {exc.start}); expected a patch layout TOML file"
-        ) from None
+    text = read_text(source, kind="file", expected="a patch layout TOML file")
     try:
         content = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
