@@ -22,7 +22,6 @@ import numpy as np
 
 from fusevib.core.base import BaseEstimator, check_is_fitted, clone
 from fusevib.core.exceptions import DimensionError, ValidationError
-from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import (
@@ -31,12 +30,17 @@ from fusevib.core.validation import (
     as_count,
     as_signal_array,
     as_vector,
-    default_labels,
 )
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.simulation import discrete_response
-from fusevib.prediction.records import Records, check_sample_time, gather
+from fusevib.prediction.records import (
+    by_name,
+    check_sample_time,
+    common_dt,
+    gather,
+    output_labels,
+)
 
 
 def default_estimator() -> SubspaceID:
@@ -136,10 +140,10 @@ class FuselagePredictor(BaseEstimator):
                     f"lead_samples: {lead} is not shorter than the record{which} "
                     f"({uk.shape[0]} samples)"
                 )
-        step = _common_dt(u, y, dt)
+        step = common_dt(u, y, dt)
         shifted_u = [uk[: uk.shape[0] - lead] for uk in u.values]
         shifted_y = [yk[lead:] for yk in y.values]
-        names, units = _output_labels(y, output_names, output_units)
+        names, units = output_labels(y, output_names, output_units)
         estimator = default_estimator() if self.estimator is None else clone(self.estimator)
         if not isinstance(estimator, SubspaceID):
             raise ValidationError(
@@ -183,7 +187,7 @@ class FuselagePredictor(BaseEstimator):
         assert model.dt is not None
         if isinstance(sensors, TimeSignals):
             check_sample_time(sensors.dt, model.dt, "sensors")
-            return _by_name(sensors, model.input_names, "u", "sensors")
+            return by_name(sensors, model.input_names, "u", "sensors")
         if dt is not None:
             check_sample_time(dt, model.dt, "dt")
         return as_signal_array(sensors, "sensors", n_channels=model.n_inputs)
@@ -303,7 +307,7 @@ class FuselagePredictor(BaseEstimator):
         if isinstance(fuselage, TimeSignals):
             assert model.dt is not None
             check_sample_time(fuselage.dt, model.dt, "fuselage")
-            y = _by_name(fuselage, model.output_names, "y", "fuselage")
+            y = by_name(fuselage, model.output_names, "y", "fuselage")
         else:
             y = as_signal_array(fuselage, "fuselage", n_channels=model.n_outputs)
         if y.shape[0] != u.shape[0]:
@@ -398,50 +402,3 @@ class FuselagePredictor(BaseEstimator):
         from fusevib.prediction.predictor_file import load_predictor
 
         return load_predictor(path)
-
-
-def _by_name(
-    signals: TimeSignals, names: tuple[str, ...], prefix: str, argument: str
-) -> FloatArray:
-    """Take the channels ``names`` of ``signals``, in that order.
-
-    A model fitted on plain arrays has the default names (``u1 ..``, ``y1 ..``): then the
-    channels are taken by position, and their number must match.
-    """
-    if names == default_labels(prefix, len(names)):
-        return as_signal_array(signals.values, argument, n_channels=len(names))
-    missing = [name for name in names if name not in signals.names]
-    if missing:
-        raise ValidationError(
-            f"{argument}: expected the model's channels {', '.join(names)}; missing "
-            f"{', '.join(missing)} (its channels are {', '.join(signals.names)})"
-        )
-    return signals.select(names).values
-
-
-def _common_dt(u: Records, y: Records, dt: float | None) -> float:
-    """Return the one sample time of every record (``dt``, or the records' own)."""
-    if u.dt is not None and y.dt is not None:
-        check_sample_time(y.dt, u.dt, "fuselage")
-    found = u.dt if u.dt is not None else y.dt
-    if found is None:
-        if dt is None:
-            raise ValidationError(
-                "dt: expected the sample time (s) for plain-array records; or pass TimeSignals"
-            )
-        return check_sample_time(dt, dt, "dt")
-    return found
-
-
-def _output_labels(
-    y: Records, output_names: Sequence[str], output_units: Sequence[str]
-) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """Output names and units: given, from the records, or the fuselage DOFs for six outputs."""
-    names = tuple(output_names) or y.names
-    units = tuple(output_units) or y.units
-    n_out = y.values[0].shape[1]
-    if not names and n_out == len(FUSELAGE_DOFS):
-        names = FUSELAGE_DOFS
-    if not units and names == FUSELAGE_DOFS:
-        units = FUSELAGE_UNITS
-    return names, units

@@ -7,14 +7,16 @@ another rate (:func:`check_sample_time`).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
 from fusevib.core.signals import TimeSignals
-from fusevib.core.validation import FloatArray, as_scalar, as_signal_array
+from fusevib.core.validation import FloatArray, as_scalar, as_signal_array, default_labels
 
 #: Largest relative difference between two sample times that count as the same.
 DT_RTOL = 1e-6
@@ -98,3 +100,48 @@ def gather(value: Any, name: str, dt: float | None = None) -> Records:
         first.units,
         step,
     )
+
+
+def by_name(signals: TimeSignals, names: tuple[str, ...], prefix: str, argument: str) -> FloatArray:
+    """Take the channels ``names`` of ``signals``, in that order.
+
+    A model fitted on plain arrays has the default names (``u1 ..``, ``y1 ..``): then the
+    channels are taken by position, and their number must match.
+    """
+    if names == default_labels(prefix, len(names)):
+        return as_signal_array(signals.values, argument, n_channels=len(names))
+    missing = [name for name in names if name not in signals.names]
+    if missing:
+        raise ValidationError(
+            f"{argument}: expected the model's channels {', '.join(names)}; missing "
+            f"{', '.join(missing)} (its channels are {', '.join(signals.names)})"
+        )
+    return signals.select(names).values
+
+
+def common_dt(u: Records, y: Records, dt: float | None) -> float:
+    """Return the one sample time of every record (``dt``, or the records' own)."""
+    if u.dt is not None and y.dt is not None:
+        check_sample_time(y.dt, u.dt, "fuselage")
+    found = u.dt if u.dt is not None else y.dt
+    if found is None:
+        if dt is None:
+            raise ValidationError(
+                "dt: expected the sample time (s) for plain-array records; or pass TimeSignals"
+            )
+        return check_sample_time(dt, dt, "dt")
+    return found
+
+
+def output_labels(
+    y: Records, output_names: Sequence[str], output_units: Sequence[str]
+) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """Return the output names and units: given, the records', or the fuselage DOFs for six."""
+    names = tuple(output_names) or y.names
+    units = tuple(output_units) or y.units
+    n_out = y.values[0].shape[1]
+    if not names and n_out == len(FUSELAGE_DOFS):
+        names = FUSELAGE_DOFS
+    if not units and names == FUSELAGE_DOFS:
+        units = FUSELAGE_UNITS
+    return names, units
