@@ -251,6 +251,10 @@ def test_a_fitted_predictor_pickles(fitted: FuselagePredictor, records) -> None:
         ({"fit_percent_training": [1, 2]}, "fit_percent_training: expected a JSON object"),
         ({"estimator": {"class": "SubspaceID", "parameters": [1]}}, "estimator.parameters"),
         ({"estimator": {"class": "SubspaceID", "parameters": {"ordr": 3}}}, "estimator param"),
+        (
+            {"estimator": {"class": "SubspaceID", "parameters": {"method": "magic"}}},
+            "estimator parameters: method: expected one of 'moesp'",
+        ),
     ],
 )
 def test_a_damaged_predictor_file_is_named(

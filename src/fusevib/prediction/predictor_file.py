@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from fusevib import __version__
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.validation import as_count
+from fusevib.core.validation import as_count, as_enum
 from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.io.atomic import atomic_write_text
@@ -117,12 +117,12 @@ def _subspace(params: dict[str, Any], where: str) -> SubspaceID:
     """Build a SubspaceID from stored parameters, tuples and enums restored (they round-trip)."""
     if isinstance(params.get("horizon"), list):
         params["horizon"] = tuple(params["horizon"])
+    for name, kind in (("method", SubspaceMethod), ("order_criterion", OrderCriterion)):
+        if name in params:
+            params[name] = as_enum(params[name], kind, f"{where}: estimator parameters: {name}")
     try:
-        for name, kind in (("method", SubspaceMethod), ("order_criterion", OrderCriterion)):
-            if name in params:
-                params[name] = kind(params[name])
         return SubspaceID(**params)
-    except (TypeError, ValueError) as exc:
+    except TypeError as exc:
         raise ValidationError(f"{where}: estimator parameters: {exc}") from None
 
 
