@@ -1,8 +1,11 @@
 """The ``fusevib`` typer app, its entry point and how errors and warnings are shown.
 
-Every error a user can cause (bad option, unknown preset, NaN, unwritable output) ends in one
-line on stderr and exit code 2; an unexpected failure ends in one line and exit code 1; Ctrl-C
-ends with 130. No traceback is shown (set ``FUSEVIB_DEBUG=1`` to see one).
+Every error a user can cause (bad option, unknown preset, NaN, unwritable output, a size
+beyond the memory budget) ends in one line on stderr and exit code 2; an unexpected failure
+ends in one line and exit code 1; Ctrl-C (SIGINT) ends with 130 and SIGTERM with 143, both
+after the partial outputs are cleaned up (they unwind as exceptions, so every staging file
+and directory is removed on the way out). No traceback is shown (set ``FUSEVIB_DEBUG=1`` to
+see one).
 
 The commands live in the other modules of :mod:`fusevib.cli`, each registering its commands on
 :data:`app` when imported (see :data:`fusevib.cli.COMMAND_MODULES`).
@@ -10,9 +13,13 @@ The commands live in the other modules of :mod:`fusevib.cli`, each registering i
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sys
 import warnings
+from collections.abc import Iterator
+from types import FrameType
 
 import typer
 from rich.console import Console
@@ -22,6 +29,34 @@ from fusevib.core.exceptions import FusevibError, StageError
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 128 + int(signal.SIGTERM)
+
+
+class Terminated(BaseException):
+    """Raised in the main thread when the process receives SIGTERM, so that cleanup runs.
+
+    A ``BaseException``, like ``KeyboardInterrupt``: only ``finally`` blocks and handlers of
+    ``BaseException`` (those that remove staging files) see it.
+    """
+
+
+def _raise_terminated(signum: int, frame: FrameType | None) -> None:
+    raise Terminated
+
+
+@contextlib.contextmanager
+def _sigterm_unwinds() -> Iterator[None]:
+    """Turn SIGTERM into :class:`Terminated` while a command runs (main thread only)."""
+    try:
+        previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    except ValueError:  # not the main thread (an embedding application): leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
 
 app = typer.Typer(
     name="fusevib",
@@ -73,18 +108,32 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        The exit code: 0, 1 (failure), 2 (usage error) or 130 (interrupted).
+        The exit code: 0, 1 (failure), 2 (usage error), 130 (interrupted) or 143
+        (terminated).
     """
     command = typer.main.get_command(app)
     debug = os.environ.get("FUSEVIB_DEBUG") == "1"
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), _sigterm_unwinds():
             if not debug:
                 warnings.showwarning = _one_line_warning
             result = command.main(args=argv, prog_name="fusevib", standalone_mode=False)
     except KeyboardInterrupt:
         sys.stderr.write("fusevib: interrupted\n")
         return EXIT_INTERRUPTED
+    except Terminated:
+        sys.stderr.write("fusevib: terminated\n")
+        return EXIT_TERMINATED
+    except MemoryError as exc:
+        if debug:
+            raise
+        detail = _one_line(str(exc)) or "an allocation failed"
+        sys.stderr.write(
+            f"fusevib: failed: out of memory ({detail}); the problem is too large for this "
+            "machine: choose smaller sizes, or lower FUSEVIB_MAX_MEMORY so that it is refused "
+            "before it starts\n"
+        )
+        return EXIT_FAILURE
     except StageError as exc:
         if debug:
             raise

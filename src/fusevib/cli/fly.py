@@ -79,7 +79,7 @@ def fly(
     from fusevib.scenario import Flight
     from fusevib.sensing.electronics import MeasurementChain
 
-    target = check_writable(out, "--out")
+    target = check_writable(out, "--out", inputs=[p for p in (aircraft, layout) if p is not None])
     if target.suffix.lower() != ".nc":
         raise FusevibError(f"--out: expected a .nc file name, got {target.name!r}")
     if (turbulence is None) == (gust is None):

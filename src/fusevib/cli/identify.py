@@ -99,7 +99,7 @@ def identify(
     from fusevib.io import check_writable
     from fusevib.io.models import model_to_dict, write_model
 
-    target = check_writable(out, "--out")
+    target = check_writable(out, "--out", inputs=data)
     if target.suffix.lower() not in (".json", ".mat"):
         raise FusevibError(f"--out: expected a .json or .mat file name, got {target.name!r}")
     inputs = parse_names(input_names, "--input")
@@ -110,7 +110,15 @@ def identify(
     if max_order < 1:
         raise FusevibError(f"--max-order: expected a positive integer, got {max_order}")
     records = [read_data(path) for path in data]
-    with flag_names(input_names="--input", output_names="--output", records="DATA"):
+    with flag_names(
+        input_names="--input",
+        output_names="--output",
+        records="DATA",
+        data="DATA",
+        horizon="--horizon",
+        order="--order",
+        max_order="--max-order",
+    ):
         estimator = SubspaceID(
             order="auto" if chosen_order is None else chosen_order,
             method=method,
@@ -201,7 +209,7 @@ def predict(
     from fusevib.identification.workflow import predict_signals
     from fusevib.io import check_writable, write_signals_csv
 
-    target = check_writable(out, "--out")
+    target = check_writable(out, "--out", inputs=(model, data))
     stored = _read_model(model)
     signals = read_data(data)
     with flag_names(estimate_x0="--estimate-x0"):

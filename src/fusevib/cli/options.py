@@ -86,8 +86,9 @@ def flag_names(**flags: str) -> Iterator[None]:
     """Say the command line's name for the library argument a message starts with.
 
     ``with flag_names(input_names="--input"): ...`` turns an error ``input_names: unknown
-    column 'F9' ...`` raised inside into ``--input: unknown column 'F9' ...``; other messages
-    pass unchanged. The exception keeps its type.
+    column 'F9' ...`` raised inside into ``--input: unknown column 'F9' ...``; an argument
+    quoted in backticks anywhere in a message (``use `force` to ...``) is renamed too. Other
+    messages pass unchanged. The exception keeps its type.
     """
     try:
         yield
@@ -95,7 +96,11 @@ def flag_names(**flags: str) -> Iterator[None]:
         message = str(exc)
         leading = _LEADING_NAME.match(message)
         if leading is not None and leading.group(1) in flags:
-            exc.args = (flags[leading.group(1)] + message[leading.end(1) :],)
+            message = flags[leading.group(1)] + message[leading.end(1) :]
+        for name, flag in flags.items():
+            message = message.replace(f"`{name}`", flag)
+        if message != str(exc):
+            exc.args = (message,)
         raise
 
 

@@ -77,7 +77,7 @@ def predictor_fit(
     from fusevib.io import check_writable
     from fusevib.prediction import FuselagePredictor
 
-    target = check_writable(out, "--out")
+    target = check_writable(out, "--out", inputs=data)
     if target.suffix.lower() != ".json":
         raise FusevibError(f"--out: expected a .json file name, got {target.name!r}")
     sensor_names = parse_names(sensors, "--sensors")

@@ -17,20 +17,34 @@ from fusevib.cli.app import app
 def reproduce(
     out: Annotated[Path, typer.Option("--out", help="Report directory.")] = Path("fusevib-report"),
     quick: Annotated[bool, typer.Option("--quick", help="Shorter runs, for tests.")] = False,
+    force: Annotated[
+        bool,
+        typer.Option(
+            "--force",
+            help="Write into a non-empty directory that holds no earlier report (only "
+            "report.html, metrics.json and figures/ there are replaced).",
+        ),
+    ] = False,
 ) -> None:
     """Reproduce the thesis chain on the built-in models: figures and metrics.json.
 
     Chapters 2 (3-DOF lumped model), 3 (finite-element aircraft), 4 (PVDF sensing) and 5
     (the fuselage predictor under turbulence and gusts), and the turbulence spectra. The
-    report directory is written complete or not at all.
+    report directory is written complete or not at all. An existing directory is written only
+    if it is empty or holds an earlier report (a .fusevib-report file), unless --force; other
+    files in it are kept.
 
     Example: fusevib reproduce --out fusevib-report
     """
+    from fusevib.cli.options import flag_names
+    from fusevib.report.directory import check_report_directory
     from fusevib.report.reproduce import run_reproduce
 
+    with flag_names(out="--out", force="--force"):
+        check_report_directory(out, force=force)
     err = Console(stderr=True, highlight=False)
-    with stage_progress(err) as progress:
-        result = run_reproduce(out, quick=quick, progress=progress)
+    with stage_progress(err) as progress, flag_names(out="--out", force="--force"):
+        result = run_reproduce(out, quick=quick, force=force, progress=progress)
     err.print(f"report written to {result}")
 
 

@@ -158,7 +158,8 @@ def simulate(
     from fusevib.analysis.transient import simulate as run_simulation
     from fusevib.io import check_writable, write_signals_csv
 
-    target = check_writable(out, "--out")
+    sources = [path for path in (aircraft, forces) if path is not None]
+    target = check_writable(out, "--out", inputs=sources)
     if aircraft is not None:
         time = time_grid(duration, dt) if forces is None else np.zeros(0)
         write_signals_csv(target, _simulate_aircraft(aircraft, load, forces, time, n_modes))
@@ -224,7 +225,7 @@ def frf(
     from fusevib.core.validation import as_scalar
     from fusevib.io import check_writable
 
-    target = check_writable(out, "--out")
+    target = check_writable(out, "--out", inputs=() if aircraft is None else (aircraft,))
     low = as_scalar(fmin, "--fmin", nonnegative=True, unit="Hz")
     high = as_scalar(fmax, "--fmax", positive=True, unit="Hz")
     if high <= low:

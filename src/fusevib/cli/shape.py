@@ -68,7 +68,7 @@ def shape(
     from fusevib.io.layout_file import read_layout
     from fusevib.sensing.reconstruction import reconstruct
 
-    target = None if out is None else check_writable(out, "--out")
+    target = None if out is None else check_writable(out, "--out", inputs=(voltages, layout))
     with file_argument("--layout"):
         patches = read_layout(layout)
     with file_argument("VOLTAGES"):

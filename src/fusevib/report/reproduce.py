@@ -1,7 +1,8 @@
 """``fusevib reproduce``: run the thesis chain and write the report directory atomically.
 
-The report is built in a temporary sibling directory and renamed into place only when every
-stage has succeeded, so ``DIR`` is either the complete new report or left as it was.
+The report is built in a temporary sibling directory and moved into place only when every
+stage has succeeded, so ``DIR`` is either the complete new report or left as it was; which
+directories may be written, and how, is :mod:`fusevib.report.directory`.
 A failing stage raises :class:`~fusevib.core.exceptions.StageError` naming the stage.
 """
 
@@ -18,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from fusevib import __version__
-from fusevib.core.exceptions import StageError, ValidationError
+from fusevib.core.exceptions import StageError
 from fusevib.io.atomic import atomic_write_text
 from fusevib.report import html
 from fusevib.report.benchmarks import section as benchmark_section
@@ -27,6 +28,7 @@ from fusevib.report.chapter3 import run_chapter3
 from fusevib.report.chapter4 import run_chapter4
 from fusevib.report.chapter5 import run_chapter5
 from fusevib.report.chapter_result import ChapterResult
+from fusevib.report.directory import MARKER, check_report_directory, install_report, marker_text
 from fusevib.report.disturbances import run_disturbances
 
 METRICS_SCHEMA = "fusevib.metrics/1"
@@ -153,25 +155,11 @@ def _section(title: str, intro: str, chapter: ChapterResult) -> tuple[str, str]:
     return title, body
 
 
-def _replace_directory(staging: Path, target: Path) -> None:
-    backup = None
-    if target.exists():
-        backup = target.with_name(f".{target.name}.old-{os.getpid()}")
-        os.replace(target, backup)
-    try:
-        os.replace(staging, target)
-    except BaseException:
-        if backup is not None:
-            os.replace(backup, target)
-        raise
-    if backup is not None:
-        shutil.rmtree(backup, ignore_errors=True)
-
-
 def run_reproduce(
     out: str | os.PathLike[str],
     *,
     quick: bool = False,
+    force: bool = False,
     progress: Callable[[str], None] = lambda _: None,
 ) -> Path:
     """Run every stage and write ``report.html``, ``metrics.json`` and ``figures/`` into ``out``.
@@ -179,9 +167,13 @@ def run_reproduce(
     Parameters
     ----------
     out : path
-        Report directory; created, or replaced as a whole.
+        Report directory: new, empty, or an earlier report (see
+        :mod:`fusevib.report.directory`); checked before any stage runs.
     quick : bool, default False
         Coarser time and frequency grids (for tests).
+    force : bool, default False
+        Also write into a non-empty directory that holds no earlier report, replacing only
+        the report's own entries there.
     progress : callable, optional
         Called with one line per stage.
 
@@ -190,13 +182,9 @@ def run_reproduce(
     pathlib.Path
         The report directory.
     """
-    target = Path(out)
-    if target.exists() and not target.is_dir():
-        raise ValidationError(f"out: {str(target)!r} exists and is not a directory")
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise ValidationError(f"out: directory {str(parent)!r} does not exist")
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=parent))
+    target = check_report_directory(out, force=force)
+    resolved = Path(os.path.realpath(target))
+    staging = Path(tempfile.mkdtemp(prefix=f".{resolved.name}.tmp-", dir=resolved.parent))
     staging.chmod(0o755)
     try:
         figures = staging / "figures"
@@ -237,7 +225,8 @@ def run_reproduce(
             sections,
         )
         atomic_write_text(staging / "report.html", document)
-        _replace_directory(staging, target)
+        atomic_write_text(staging / MARKER, marker_text(__version__))
+        install_report(staging, target)
     except BaseException:
         with contextlib.suppress(OSError):
             shutil.rmtree(staging)
