@@ -227,3 +227,21 @@ def test_an_automatic_order_at_its_cap_warns(rng: np.random.Generator) -> None:
         warnings.simplefilter("error", OrderLimitWarning)
         assert SubspaceID(order=2).fit(u, y, dt=system.dt).order_ == 2
         assert SubspaceID(max_order=12).fit(u, y, dt=system.dt).order_ == 6
+
+
+def test_order_is_the_number_of_states_or_an_error():
+    """An explicit order gives exactly that many states; one the horizon cannot hold is refused.
+
+    With m + p = 3 channels and past = 2 the projection has rank at most 6, so order 10 could
+    only ever have been a silently truncated model.
+    """
+    rng = np.random.default_rng(3)
+    u = rng.standard_normal((2000, 2))
+    y = rng.standard_normal((2000, 1))
+    with warnings.catch_warnings():  # white noise: spurious poles are reflected inside
+        warnings.simplefilter("ignore", StabilityWarning)
+        est = SubspaceID(order=30, noise_model=False).fit(u, y, dt=1.0)
+    assert est.order_ == 30
+    assert est.model_.A.shape == (30, 30)
+    with pytest.raises(ValidationError, match=r"order: expected at most 6 states, .* got 10"):
+        SubspaceID(order=10, horizon=(2, 50)).fit(u, y, dt=1.0)

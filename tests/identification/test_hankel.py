@@ -36,3 +36,39 @@ def test_gram_bank_gives_the_exact_gram_for_fewer_block_rows(rng: np.random.Gene
         expected = sum(explicit_gram(z, n_blocks) for z in records)
         assert np.allclose(gram, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
         assert columns == sum(z.shape[0] - n_blocks + 1 for z in records)
+
+
+def test_horizon_too_long_is_refused_before_any_gram():
+    import tracemalloc
+
+    from fusevib.core.exceptions import ValidationError
+    from fusevib.identification.experiments import as_experiments
+    from fusevib.identification.hankel import check_enough_samples
+
+    rng = np.random.default_rng(0)
+    data = as_experiments(rng.standard_normal((10_000, 2)), rng.standard_normal((10_000, 1)))
+    tracemalloc.start()
+    with pytest.raises(ValidationError, match=r"past=3000, future=3000: need at least 23999"):
+        check_enough_samples(data, 3000, 3000)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 1_000_000
+    # 3 rows per block row: 10000 - b + 1 columns >= 3 b holds up to b = 2500 block rows
+    check_enough_samples(data, 1250, 1250)
+    with pytest.raises(ValidationError, match="past=1251, future=1251"):
+        check_enough_samples(data, 1251, 1251)
+
+
+def test_gram_beyond_the_budget_is_refused(monkeypatch):
+    from fusevib.core.exceptions import ValidationError
+    from fusevib.identification.hankel import GRAM_COPIES, check_gram_memory
+
+    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", "1M")
+    size = 100 * 3
+    assert GRAM_COPIES * 8 * size**2 > 2**20
+    with pytest.raises(
+        ValidationError,
+        match=r"horizon: 100 block rows of 3 channels \(a 300 x 300 Gram\) need about",
+    ):
+        check_gram_memory(100, 3)
+    check_gram_memory(10, 3)  # 4 * 8 * 30**2 bytes = 28.8 kB

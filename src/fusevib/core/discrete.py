@@ -7,7 +7,9 @@ faster than a Python loop over samples and exact to rounding.
 
 from __future__ import annotations
 
-from fusevib.core.exceptions import ValidationError
+import numpy as np
+
+from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
@@ -43,10 +45,35 @@ def discrete_response(
         Simulated outputs.
     x : ndarray, shape (n_samples, n_states)
         State trajectory.
+
+    Raises
+    ------
+    ModelError
+        If the response overflows: the model is unstable (a pole outside the unit circle) and
+        the record is too long for it, or the inputs are too large.
     """
     _discrete(model)
     u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
     start = None if x0 is None else as_vector(x0, "x0", length=model.n_states)
-    x = propagate(model.A, u_arr @ model.B.T, start)
-    y: FloatArray = x @ model.C.T + u_arr @ model.D.T
+    with np.errstate(over="ignore", invalid="ignore"):
+        x = propagate(model.A, u_arr @ model.B.T, start)
+        y: FloatArray = x @ model.C.T + u_arr @ model.D.T
+    if not np.isfinite(y).all():
+        _diverged(model, y)
     return y, x
+
+
+def _diverged(model: StateSpaceModel, y: FloatArray) -> None:
+    """Explain a response that overflowed: name the unstable pole, or the sample."""
+    first = int(np.flatnonzero(~np.isfinite(y).all(axis=1))[0])
+    radius = float(np.max(np.abs(np.linalg.eigvals(model.A)))) if model.n_states else 0.0
+    if radius > 1.0:
+        raise ModelError(
+            f"model: the model is unstable (its largest pole has |z| = {radius:.6g} > 1), and "
+            f"its response overflows at sample {first + 1} of {y.shape[0]}; identify a stable "
+            "model (stable=True), or simulate a shorter record"
+        )
+    raise ModelError(
+        f"model: the response overflows at sample {first + 1} of {y.shape[0]} although the "
+        f"model is stable (largest |z| = {radius:.6g}); the inputs or x0 are too large"
+    )

@@ -23,9 +23,16 @@ written here.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
+from fusevib.core.exceptions import ValidationError
+from fusevib.core.memory import check_memory
 from fusevib.core.validation import FloatArray
+
+if TYPE_CHECKING:
+    from fusevib.identification.experiments import Experiments
 
 
 def hankel_gram(z: FloatArray, n_blocks: int) -> FloatArray:
@@ -107,3 +114,56 @@ class GramBank:
                 extra = np.vstack([z[first + i : last + i].T for i in range(n_blocks)])
                 gram += extra @ extra.T
         return gram, columns
+
+
+def check_enough_samples(data: Experiments, past: int, future: int) -> None:
+    """Refuse horizons the records are too short for, before any Gram is built.
+
+    The block-Hankel matrix of ``past + future`` block rows of ``m + p`` channels needs at
+    least as many columns (one per window position, summed over the records) as rows.
+
+    Parameters
+    ----------
+    data : Experiments
+        The records (anything with ``n_inputs``, ``n_outputs`` and ``n_samples``).
+    past, future : int
+        Horizons (samples).
+
+    Raises
+    ------
+    ValidationError
+        Saying how many samples are needed.
+    """
+    blocks = past + future
+    rows = blocks * (data.n_inputs + data.n_outputs)
+    columns = sum(max(0, n - blocks + 1) for n in data.n_samples)
+    if columns < rows:
+        raise ValidationError(
+            f"data: too few samples for horizons past={past}, future={future}: need at least "
+            f"{rows + blocks - 1} samples in one record, got {max(data.n_samples)}; "
+            "use more data, or a shorter `horizon`"
+        )
+
+
+#: Arrays of the size of the Hankel Gram alive at once at the peak: the block array and the
+#: Gram itself (:func:`~fusevib.identification.hankel.hankel_gram`), the reordered copy and
+#: its Cholesky factor.
+GRAM_COPIES = 4
+
+
+def check_gram_memory(n_blocks: int, n_channels: int) -> None:
+    """Refuse a Hankel Gram larger than the memory budget, before it is allocated.
+
+    Parameters
+    ----------
+    n_blocks : int
+        Block rows (past + future).
+    n_channels : int
+        Inputs plus outputs.
+    """
+    size = n_blocks * n_channels
+    check_memory(
+        GRAM_COPIES * 8.0 * size**2,
+        f"horizon: {n_blocks} block rows of {n_channels} channels (a {size} x {size} Gram)",
+        advice="a shorter horizon, or fewer channels",
+    )

@@ -46,7 +46,7 @@ import scipy.linalg
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import FloatArray
 from fusevib.identification.experiments import Experiments
-from fusevib.identification.hankel import GramBank
+from fusevib.identification.hankel import GramBank, check_enough_samples, check_gram_memory
 from fusevib.identification.horizon import arx_aic_order
 from fusevib.identification.least_squares import fit_b_d_x0
 from fusevib.identification.linalg import lstsq, robust_cholesky
@@ -119,11 +119,15 @@ def _auto_cap(data: Experiments) -> int:
 def choose_horizon(
     data: Experiments, max_order: int, *, feedthrough: bool, bank: GramBank | None = None
 ) -> tuple[int, int, FloatArray | None]:
-    """Past and future horizons: the ARX-AIC order, and at least ``max_order / n_outputs + 1``."""
+    """Past and future horizons: the ARX-AIC order, and at least what ``max_order`` states need.
+
+    The order is bounded by the rank of ``L32``, whose ``future * n_outputs`` rows and
+    ``past * (n_inputs + n_outputs)`` columns must both exceed ``max_order``.
+    """
     order, aic = arx_aic_order(data, _auto_cap(data), feedthrough=feedthrough, bank=bank)
     needed = math.ceil((max_order + 1) / data.n_outputs)
     future = max(order, needed, 2)
-    past = max(order, 2)
+    past = max(order, 2, math.ceil((max_order + 1) / (data.n_inputs + data.n_outputs)))
     return past, future, aic
 
 
@@ -131,18 +135,11 @@ def _gram(bank: GramBank, data: Experiments, past: int, future: int) -> tuple[Fl
     m, p = data.n_inputs, data.n_outputs
     c = m + p
     blocks = past + future
-    rows = blocks * c
-    columns = 0
-    if blocks <= max(data.n_samples):
-        if bank.max_blocks < blocks:
-            bank = GramBank([data.scaled_z(e) for e in range(data.n_experiments)], blocks)
-        gram, columns = bank.leading(blocks)
-    if columns < rows:
-        raise ValidationError(
-            f"data: too few samples for horizons past={past}, future={future}: need at least "
-            f"{rows + blocks - 1} samples in one record, got {max(data.n_samples)}; "
-            "use more data, or a shorter horizon (the estimator's `horizon`)"
-        )
+    check_enough_samples(data, past, future)
+    if bank.max_blocks < blocks:
+        check_gram_memory(blocks, c)
+        bank = GramBank([data.scaled_z(e) for e in range(data.n_experiments)], blocks)
+    gram, columns = bank.leading(blocks)
 
     # Reorder rows to [U_f; U_p; Y_p; Y_f].
     def rows_of(first_block: int, n_blocks: int, offset: int, width: int) -> list[int]:
@@ -232,6 +229,7 @@ def project(
     longest = max(data.n_samples)
     if past is None or future is None:
         cap = _auto_cap(data)
+        check_gram_memory(min(2 * cap, longest), m + p)
         bank = GramBank(records, min(2 * cap, longest))
         auto_past, auto_future, arx_aic = choose_horizon(
             data, max_order, feedthrough=feedthrough, bank=bank
@@ -239,7 +237,9 @@ def project(
         past = auto_past if past is None else past
         future = auto_future if future is None else future
     else:
-        bank = GramBank(records, min(past + future, longest))
+        check_enough_samples(data, past, future)
+        check_gram_memory(past + future, m + p)
+        bank = GramBank(records, past + future)
     if future * p <= max_order:
         raise ValidationError(
             f"horizon: expected future * n_outputs > order ({max_order}), got future={future} "
@@ -294,6 +294,12 @@ def realise(
         raise ValidationError(
             f"order: expected 1 <= order < future * n_outputs = {projection.future * p}, "
             f"got {order}"
+        )
+    if order > projection.U.shape[1]:
+        raise ValidationError(
+            f"order: expected at most {projection.U.shape[1]} states, the rank the past "
+            f"horizon ({projection.past} samples of {data.n_inputs + data.n_outputs} channels) "
+            f"allows, got {order}; choose a smaller order or a longer `horizon`"
         )
     gamma = projection.U[:, :order] * np.sqrt(s[:order])
     if projection.weight_back is not None:
