@@ -31,13 +31,22 @@ def test_csv_with_time_printed_to_few_digits_is_uniform(tmp_path) -> None:  # ty
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("time,a\n0,1\n0.1,nan\n0.2,3\n", "column 'a' has a NaN or infinite value at data row 2"),
-        ("time,a\n0,1\n0.1,2\n0.1,3\n", r"time must increase, but time\[2\] = 0.1 follows"),
-        ("time,a\n0,1\n0.1,2\n0.3,3\n", "time steps are not uniform"),
+        (
+            "time,a\n0,1\n0.1,nan\n0.2,3\n",
+            r"line 3, column 'a' has a NaN or infinite value \(nan\); expected a finite",
+        ),
+        (
+            "time,a\n0,1\n0.1,2\n0.1,3\n",
+            r"line 4: time must increase, but 0\.1 s follows 0\.1 s \(line 3\)",
+        ),
+        (
+            "time,a\n0,1\n0.1,2\n0.2,3\n0.4,4\n",
+            r"time steps are not uniform: the step from line 4 to line 5 is 0\.2 s",
+        ),
         ("a,b\n0,1\n1,2\n", "expected a 'time' column"),
         ("0,1\n1,2\n", "expected a header row of names"),
-        ("time,a\n0,1,2\n", "expected 2 columns like the header|number of columns"),
-        ("time,a\n0,x\n", "could not convert|invalid"),
+        ("time,a\n0,1,2\n", r"^bad\.csv: line 2 has 3 fields, the header has 2$"),
+        ("time,a\n0,x\n", r"^bad\.csv: line 2, column 'a': 'x' is not a number$"),
         ("time,a,a\n0,1,2\n1,2,3\n", "repeated column names: a"),
         ("time,a\n", "no data rows"),
     ],
