@@ -33,8 +33,14 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import FloatArray, as_vector
 from fusevib.io.atomic import atomic_write_bytes, atomic_write_text
+from fusevib.io.data import load_mat
+from fusevib.io.text import read_text
 
 FORMAT = "fusevib.statespace/1"
+#: Peak bytes of memory per byte of JSON: ``json`` makes a Python float (24 bytes) and a list
+#: slot (8) of each number, from as little as 2 bytes of text (``0,``), and numpy copies the
+#: matrices (4 more).
+JSON_MEMORY_PER_BYTE = 24.0
 
 
 @dataclass(frozen=True)
@@ -136,22 +142,63 @@ def read_model(path: str | os.PathLike[str]) -> StoredModel:
     if source.suffix.lower() == ".mat":
         content = _read_mat_model(source)
     else:
-        try:
-            content = json.loads(source.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise ValidationError(f"{source.name} is not valid JSON: {exc}") from None
+        content = read_json(source, kind="file", expected="a fusevib model JSON file")
     return model_from_dict(content, source.name)
+
+
+def read_json(path: str | os.PathLike[str], *, kind: str, expected: str) -> Any:
+    """Read a JSON file (UTF-8, a byte-order mark allowed), its size checked first.
+
+    Parameters
+    ----------
+    path : path-like
+        The file; error messages name it (``model.json is not valid JSON (line 3, ...``).
+    kind : str
+        What the file is called when it is missing (``"predictor file"``).
+    expected : str
+        What it should be (``"a fusevib model JSON file"``).
+
+    Returns
+    -------
+    object
+        The decoded JSON value.
+    """
+    source = Path(path)
+    text = read_text(
+        source, kind=kind, expected=expected, bytes_per_file_byte=JSON_MEMORY_PER_BYTE, what="JSON"
+    )
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValidationError(
+            f"{source.name} is not valid JSON (line {exc.lineno}, column {exc.colno}): "
+            f"{exc.msg}; expected {expected}"
+        ) from None
+    except (ValueError, RecursionError) as exc:  # a 5000-digit number; nesting too deep
+        raise ValidationError(
+            f"{source.name} is not valid JSON: {exc}; expected {expected}"
+        ) from None
 
 
 def model_from_dict(content: Any, where: str = "model") -> StoredModel:
     """Build a :class:`StoredModel` from the dictionary form, checking every key."""
     if not isinstance(content, dict):
-        raise ValidationError(f"{where}: expected a JSON object")
+        raise ValidationError(f"{where}: expected a JSON object, got {type(content).__name__}")
     if content.get("format") != FORMAT:
         raise ValidationError(f"{where}: expected format {FORMAT!r}, got {content.get('format')!r}")
     for key in ("A", "B", "C", "D", "dt", "inputs", "outputs"):
         if key not in content:
             raise ValidationError(f"{where}: missing key {key!r}")
+    for key in ("inputs", "outputs", "input_units", "output_units", "states"):
+        if not isinstance(content.get(key) or [], list | tuple):
+            raise ValidationError(
+                f"{where}: {key}: expected a list of names, got {content[key]!r:.60}"
+            )
+    provenance = content.get("provenance") or {}
+    if not isinstance(provenance, dict):
+        raise ValidationError(
+            f"{where}: provenance: expected a JSON object, got {type(provenance).__name__}"
+        )
     try:
         model = StateSpaceModel(
             A=np.array(content["A"], dtype=float),
@@ -166,21 +213,19 @@ def model_from_dict(content: Any, where: str = "model") -> StoredModel:
             output_units=tuple(content.get("output_units") or ()),
             state_names=tuple(content.get("states") or ()),
         )
-    except (TypeError, ValueError) as exc:
+        x0 = content.get("x0")
+        start = None if x0 is None else np.array(as_vector(x0, "x0", length=model.n_states))
+    except (TypeError, ValueError, OverflowError) as exc:  # ragged, text, 1e400 as an integer
         raise ValidationError(f"{where}: {exc}") from None
-    x0 = content.get("x0")
-    start = None if x0 is None else np.array(as_vector(x0, f"{where}: x0", length=model.n_states))
-    provenance = content.get("provenance") or {}
     return StoredModel(model=model, x0=start, provenance=dict(provenance))
 
 
 def _read_mat_model(source: Path) -> dict[str, Any]:
-    import scipy.io
+    raw = load_mat(source, squeeze_me=False)
 
-    try:
-        raw = scipy.io.loadmat(source, squeeze_me=False)
-    except (OSError, ValueError, NotImplementedError) as exc:
-        raise ValidationError(f"{source.name}: cannot read MATLAB file: {exc}") from None
+    def first(key: str, default: Any) -> Any:
+        value = np.asarray(raw.get(key, default)).reshape(-1)
+        return value[0] if value.size else default
 
     def names(key: str) -> list[str]:
         value = raw.get(key)
@@ -193,23 +238,25 @@ def _read_mat_model(source: Path) -> dict[str, Any]:
         value = raw.get(key)
         return None if value is None or np.size(value) == 0 else np.asarray(value, dtype=float)
 
-    dt = float(np.asarray(raw["dt"]).reshape(-1)[0]) if "dt" in raw else None
-    provenance = raw.get("provenance")
-    return {
-        "format": str(np.asarray(raw.get("format", [""])).reshape(-1)[0]),
-        "A": matrix("A"),
-        "B": matrix("B"),
-        "C": matrix("C"),
-        "D": matrix("D"),
-        "K": matrix("K"),
-        "dt": None if dt is None or np.isnan(dt) else dt,
-        "inputs": names("inputs"),
-        "outputs": names("outputs"),
-        "input_units": names("input_units"),
-        "output_units": names("output_units"),
-        "states": names("states"),
-        "x0": None if matrix("x0") is None else matrix("x0").reshape(-1).tolist(),
-        "provenance": {}
-        if provenance is None
-        else json.loads(str(np.asarray(provenance).reshape(-1)[0])),
-    }
+    try:
+        dt = float(first("dt", np.nan))
+        x0 = matrix("x0")
+        provenance = first("provenance", None)
+        return {
+            "format": str(first("format", "")),
+            "A": matrix("A"),
+            "B": matrix("B"),
+            "C": matrix("C"),
+            "D": matrix("D"),
+            "K": matrix("K"),
+            "dt": None if np.isnan(dt) else dt,
+            "inputs": names("inputs"),
+            "outputs": names("outputs"),
+            "input_units": names("input_units"),
+            "output_units": names("output_units"),
+            "states": names("states"),
+            "x0": None if x0 is None else x0.reshape(-1).tolist(),
+            "provenance": {} if provenance is None else json.loads(str(provenance)),
+        }
+    except (TypeError, ValueError, IndexError, OverflowError, RecursionError) as exc:
+        raise ValidationError(f"{source.name}: not a fusevib model: {exc}") from None

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import enum
 import json
+import math
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -27,7 +28,7 @@ from fusevib.core.validation import as_count, as_enum
 from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.io.atomic import atomic_write_text
-from fusevib.io.models import StoredModel, model_from_dict, model_to_dict
+from fusevib.io.models import StoredModel, model_from_dict, model_to_dict, read_json
 
 if TYPE_CHECKING:
     from fusevib.prediction.predictor import FuselagePredictor
@@ -143,12 +144,7 @@ def load_predictor(path: str | os.PathLike[str]) -> FuselagePredictor:
 
     source = Path(path)
     where = f"predictor file {source.name}"
-    if not source.is_file():
-        raise ValidationError(f"predictor file {str(source)!r} does not exist")
-    try:
-        content = json.loads(source.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValidationError(f"{where}: not valid JSON: {exc}") from None
+    content = read_json(source, kind="predictor file", expected="a fusevib predictor JSON file")
     if not isinstance(content, dict) or content.get("format") not in (FORMAT, FORMAT_V1):
         found = content.get("format") if isinstance(content, dict) else None
         raise ValidationError(f"{where}: expected format {FORMAT!r}, got {found!r}")
@@ -159,9 +155,20 @@ def load_predictor(path: str | os.PathLike[str]) -> FuselagePredictor:
     stored = model_from_dict(content["model"], where)
     lead, lead_time = content["lead_samples"], content["lead_time_s"]
     lead = as_count(lead, f"{where}: lead_samples")
-    if isinstance(lead_time, bool) or not isinstance(lead_time, int | float):
-        raise ValidationError(f"{where}: lead_time_s: expected a number (s), got {lead_time!r}")
+    if (
+        isinstance(lead_time, bool)
+        or not isinstance(lead_time, int | float)
+        or not 0.0 <= lead_time < math.inf
+    ):
+        raise ValidationError(
+            f"{where}: lead_time_s: expected a number >= 0 (s), got {lead_time!r:.60}"
+        )
     fits = _mapping(content.get("fit_percent_training"), "fit_percent_training", where)
+    for name, fit in fits.items():
+        if isinstance(fit, bool) or not isinstance(fit, int | float):
+            raise ValidationError(
+                f"{where}: fit_percent_training: {name}: expected a number (%), got {fit!r:.60}"
+            )
     predictor = FuselagePredictor.from_model(stored.model, lead_samples=lead)
     predictor.estimator = estimator
     predictor.lead_time_s_ = float(lead_time)
