@@ -130,24 +130,42 @@ class _Locator:
         return f"{self.source}{at}: {path}"
 
 
+#: Most elements along a wing's span, and across its chord: a bound far above any sensor
+#: layout (30 patches in the thesis) that catches a typo before a mesh fills memory.
+MAX_ELEMENTS, MAX_CHORDWISE = 10_000, 100
+
+
 def _number(value: Any, where: str, unit: str, *, positive: bool = True) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ValidationError(f"{where}: expected a number ({unit}), got {value!r}")
+        raise ValidationError(f"{where}: expected a number ({unit}), got {value!r:.60}")
+    if isinstance(value, int) and abs(value) >= 2**1023:  # float() would overflow
+        raise ValidationError(
+            f"{where}: expected a number ({unit}), got a {value.bit_length()}-bit integer"
+        )
     number = float(value)
     if not math.isfinite(number) or (positive and number <= 0.0):
         raise ValidationError(f"{where}: expected a positive number ({unit}), got {value!r}")
     return number
 
 
-def _check_keys(
-    table: dict[str, Any], name: str, locate: _Locator, schema_name: str | None = None
-) -> None:
+def _check_keys(table: Any, name: str, locate: _Locator, schema_name: str | None = None) -> None:
     allowed = _SCHEMA[schema_name if schema_name is not None else name]
+    if not isinstance(table, dict):
+        raise ValidationError(f"{locate.where(name)}: expected a table, got {table!r:.60}")
     for key in table:
         if key not in allowed:
             path = f"{name}.{key}" if name else key
             raise ValidationError(
                 f"{locate.where(path)}: unknown key; expected one of {', '.join(allowed)}"
+            )
+
+
+def _check_finite(values: dict[str, float], where: str, expected: str) -> None:
+    """Refuse derived values (section stiffness, fuselage inertia) that overflow or are <= 0."""
+    for key, value in values.items():
+        if not math.isfinite(value) or value <= 0.0:
+            raise ValidationError(
+                f"{where}: the values give {key} = {value:.6g}; expected {expected}"
             )
 
 
@@ -178,7 +196,7 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
     """
     try:
         content = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except (ValueError, RecursionError) as exc:  # TOMLDecodeError; 5000 digits; [[[[...]]]]
         raise ValidationError(f"{source}: {exc}") from None
     defaults = tomllib.loads(DEFAULT_TOML)
     locate = _Locator(text, source)
@@ -207,20 +225,21 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
     semi_span = value(wing, d_wing, "semi_span", "wing.semi_span", "m")
     chord = value(wing, d_wing, "chord", "wing.chord", "m")
     n_raw = wing.get("n_elements", d_wing["n_elements"])
-    if isinstance(n_raw, bool) or not isinstance(n_raw, int) or n_raw < 1:
+    if isinstance(n_raw, bool) or not isinstance(n_raw, int) or not 1 <= n_raw <= MAX_ELEMENTS:
         raise ValidationError(
-            f"{locate.where('wing.n_elements')}: expected a positive integer, got {n_raw!r}"
+            f"{locate.where('wing.n_elements')}: expected an integer from 1 to {MAX_ELEMENTS}, "
+            f"got {n_raw!r:.60}"
         )
     structure = _choice(
         WingStructure, wing.get("structure", d_wing["structure"]), locate.where("wing.structure")
     )
     across = wing.get("chordwise_elements", d_wing["chordwise_elements"])
-    if isinstance(across, bool) or not isinstance(across, int) or across < 4:
+    if isinstance(across, bool) or not isinstance(across, int) or not 4 <= across <= MAX_CHORDWISE:
         # pyfe3d's Quad4 has an hourglass mode that makes strips one element wide far too
         # flexible in torsion; four across the chord is the floor.
         raise ValidationError(
-            f"{locate.where('wing.chordwise_elements')}: expected an integer >= 4 (narrower "
-            f"plate strips are too flexible in torsion), got {across!r}"
+            f"{locate.where('wing.chordwise_elements')}: expected an integer from 4 (narrower "
+            f"plate strips are too flexible in torsion) to {MAX_CHORDWISE}, got {across!r:.60}"
         )
     solid_section: SolidSection | None = None
     explicit = [k for k in _EXPLICIT if k in section_given]
@@ -273,7 +292,13 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
             nu=nu,
             rho=_number(material["rho"], locate.where("wing.section.material.rho"), "kg/m^3"),
         )
-        section = SectionProperties.solid(chord, thickness, solid_section.E, nu, solid_section.rho)
+        try:
+            section = SectionProperties.solid(
+                chord, thickness, solid_section.E, nu, solid_section.rho
+            )
+        except OverflowError:
+            section = SectionProperties(*[math.inf] * 6)
+        _check_finite(vars(section), locate.where("wing.section"), "a thickness below the chord")
     if structure is WingStructure.PLATE and solid_section is None:
         raise ValidationError(
             f"{locate.where('wing.structure')}: a plate wing needs a solid section "
@@ -349,6 +374,10 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
         for key in ("name", "mass", "position"):
             if key not in entry:
                 raise ValidationError(f"{locate.where(name)}: missing key {key!r}")
+        if not isinstance(entry["name"], str):
+            raise ValidationError(
+                f"{locate.where(name + '.name')}: expected a string, got {entry['name']!r:.60}"
+            )
         position = entry["position"]
         if not isinstance(position, list) or len(position) != 3:
             raise ValidationError(
@@ -364,6 +393,11 @@ def parse_aircraft(text: str, *, source: str = "aircraft.toml") -> AircraftConfi
                 (x, y, z),
             )
         )
+    try:
+        derived = dict(zip("xyz", fuselage.inertia, strict=True)) | supports.face_springs(fuselage)
+    except OverflowError:
+        derived = {"inertia": math.inf}
+    _check_finite(derived, locate.where("fuselage"), "sizes and stiffnesses of physical magnitude")
     return AircraftConfig(
         wing=WingConfig(
             semi_span=semi_span,
@@ -395,7 +429,12 @@ def read_aircraft(path: str | os.PathLike[str]) -> AircraftConfig:
     AircraftConfig
         The aircraft description.
     """
-    text = read_text(path, kind="aircraft file", expected="an aircraft TOML file")
+    text = read_text(
+        path,
+        kind="aircraft file",
+        expected="an aircraft TOML file",
+        description="an aircraft description",
+    )
     return parse_aircraft(text, source=Path(path).name)
 
 

@@ -20,6 +20,7 @@ Errors name the file, the line and the key.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import tomllib
@@ -36,7 +37,9 @@ PATCH_KEYS = ("x_start", "x_end", *SHARED_KEYS)
 
 def _number(value: Any, where: str, key: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ValidationError(f"{where}: {key}: expected a number, got {value!r}")
+        raise ValidationError(f"{where}: {key}: expected a number, got {value!r:.60}")
+    if not math.isfinite(float(value) if abs(value) < 2**1023 else math.inf):
+        raise ValidationError(f"{where}: {key}: expected a finite number, got {value!r:.60}")
     return float(value)
 
 
@@ -54,10 +57,12 @@ def read_layout(path: str | os.PathLike[str]) -> PatchLayout:
         The patches, in the file's order.
     """
     source = Path(path)
-    text = read_text(source, kind="file", expected="a patch layout TOML file")
+    text = read_text(
+        source, kind="file", expected="a patch layout TOML file", description="a patch layout"
+    )
     try:
         content = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except (ValueError, RecursionError) as exc:  # TOMLDecodeError; 5000 digits; [[[[...]]]]
         raise ValidationError(f"{source.name}: {exc}") from None
     patch_lines = [
         i + 1
@@ -91,6 +96,8 @@ def read_layout(path: str | os.PathLike[str]) -> PatchLayout:
         raise ValidationError(f"{where()}: expected at least one [[patch]] table")
     columns: dict[str, list[float]] = {key: [] for key in PATCH_KEYS}
     for index, patch in enumerate(patches):
+        if not isinstance(patch, dict):
+            raise ValidationError(f"{where(index)}: expected a [[patch]] table, got {patch!r:.60}")
         extra = sorted(set(patch) - set(PATCH_KEYS))
         if extra:
             raise ValidationError(
