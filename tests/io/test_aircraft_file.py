@@ -108,3 +108,47 @@ def test_damping_is_modal_or_rayleigh_not_both() -> None:
     omega = np.array([0.0, 10.0])
     # 2 zeta omega = alpha + beta omega^2: the rigid-body mode gets alpha.
     assert np.allclose(config.modal_damping(omega), [0.5, 0.5 + 1e-2])
+
+
+# Each case below names the behaviour before the reader was hardened (issue 14).
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        # Before: OverflowError ("int too large to convert to float") escaped.
+        (("chord = 0.65", "chord = 1" + "0" * 400), r"line 5: wing\.chord: expected a number \(m\)"),
+        # Before: ValueError (the int digit limit) escaped from tomllib.
+        (("chord = 0.65", "chord = 1" + "0" * 5000), r"^aircraft\.toml: Exceeds the limit"),
+        # Before: RecursionError escaped from tomllib.
+        (("chord = 0.65", "chord = " + "[" * 5000 + "]" * 5000), r"^aircraft\.toml: maximum recursion"),
+        # Before: accepted; meshing a billion elements later filled memory.
+        (("n_elements = 30", "n_elements = 1000000000"), r"n_elements: expected an integer from 1"),
+        # Before: accepted with a negative torsional stiffness (thin-rectangle formula).
+        (("thickness = 0.0206961", "thickness = 2.0"), r"wing\.section: the values give GJ = -"),
+        # Before: accepted; the fuselage's inertia overflowed when the model was built.
+        (("length = 3.048", "length = 1e200"), r"line 21: fuselage: the values give inertia = inf"),
+        # Unchanged (a guard): NaN and a table where a number belongs.
+        (("mass = 10.0", "mass = nan"), r"line 25: fuselage\.mass: expected a positive number"),
+        (("mass = 10.0", "mass = {kg = 10}"), r"fuselage\.mass: expected a number \(kg\), got \{"),
+        # Before: TypeError ("'int' object is not iterable") escaped.
+        (("[wing]", "point_mass = [1, 2]\n[wing]"), r"point_mass\[0\]: expected a table"),
+        # Before: a table was stored as the mass's name.
+        (("# [[point_mass]]", "[[point_mass]]\nname = {a = 1}\nmass = 1\nposition = [0, 0, 0]"),
+         r"point_mass\[0\]\.name: expected a string"),
+    ],
+)  # fmt: skip
+def test_bad_values_are_named_errors(change: tuple[str, str], message: str) -> None:
+    with pytest.raises(ValidationError, match=message):
+        parse_aircraft(DEFAULT_TOML.replace(*change, 1), source="aircraft.toml")
+
+
+def test_a_huge_aircraft_file_is_refused_before_reading(tmp_path: Path) -> None:
+    # Before: the whole 10 GiB was read into memory.
+    path = tmp_path / "aircraft.toml"
+    with path.open("wb") as handle:
+        handle.truncate(10 * 2**30)
+    with pytest.raises(
+        ValidationError,
+        match=r"^aircraft\.toml: 10 GiB is far larger than an aircraft description; expected a "
+        r"TOML file of at most 16 MiB$",
+    ):
+        read_aircraft(path)

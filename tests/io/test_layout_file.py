@@ -68,3 +68,43 @@ def test_a_layout_that_is_not_text_is_named(tmp_path) -> None:
     marked = tmp_path / "bom.toml"  # as an editor on Windows writes it
     marked.write_text("\ufeff" + LAYOUT, encoding="utf-8")
     assert read_layout(marked).n_patches >= 1
+
+
+# Each case below names the behaviour before the reader was hardened (issue 14).
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        # Before: OverflowError escaped.
+        (("h_s = 2e-3", "h_s = 1" + "0" * 400), r"^layout\.toml: h_s: expected a finite number"),
+        # Before: "x_start: contains NaN or infinite entries", without the patch or the line.
+        (("x_end = 0.1\n", "x_end = nan\n"), r"^layout\.toml, line 5 .*x_end: expected a finite"),
+        # Unchanged (a guard): a negative thickness.
+        (("h_s = 2e-3", "h_s = -2e-3"), r"^layout\.toml: h_s: expected positive values"),
+        # Before: ValueError (the int digit limit) escaped from tomllib.
+        (("h_s = 2e-3", "h_s = 1" + "0" * 5000), r"^layout\.toml: Exceeds the limit"),
+    ],
+)  # fmt: skip
+def test_bad_values_are_named_errors(tmp_path: Path, change: tuple[str, str], message: str) -> None:
+    path = tmp_path / "layout.toml"
+    path.write_text(LAYOUT.replace(*change, 1))
+    with pytest.raises(ValidationError, match=message):
+        read_layout(path)
+
+
+def test_patch_entries_that_are_not_tables(tmp_path: Path) -> None:
+    # Before: TypeError ("'int' object is not iterable") escaped.
+    path = tmp_path / "layout.toml"
+    path.write_text("h31 = 0.4e9\nh_s = 2e-3\nh_b = 0.02\npatch = [1, 2]\n")
+    with pytest.raises(
+        ValidationError, match=r"^layout\.toml, line \? \(\[\[patch\]\] 1\): expected a \[\[patch"
+    ):
+        read_layout(path)
+
+
+def test_a_huge_layout_file_is_refused_before_reading(tmp_path: Path) -> None:
+    # Before: the whole 10 GiB was read into memory.
+    path = tmp_path / "layout.toml"
+    with path.open("wb") as handle:
+        handle.truncate(10 * 2**30)
+    with pytest.raises(ValidationError, match=r"^layout\.toml: 10 GiB is far larger than a patch"):
+        read_layout(path)
