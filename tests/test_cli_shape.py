@@ -123,7 +123,8 @@ def test_shape_modal_and_thesis_correction_options(
     code, _, err = run([*base, "--thesis-correction", "2"], capsys)
     assert code == 2
     assert "--thesis-correction: only with --method thesis" in err
-    # The Appendix B pattern numbers 30 patches: on 12 it is refused, naming the patch.
+    # The Appendix B pattern numbers 30 patches: on 12 it is refused, saying why.
     code, _, err = run([*base, "--method", "thesis", "--thesis-correction", "2"], capsys)
     assert code == 2
-    assert "patch numbers must be 1 to 12" in err
+    assert "--thesis-correction: Appendix B's references (patches 16 to 30) are for" in err
+    assert "30-patch layout; this layout has 12 patches" in err

@@ -110,3 +110,23 @@ def test_overdamped_mode_is_reported():
     )
     with pytest.raises(ModelError, match="modes overdamped"):
         modal_analysis(non_classical)
+
+
+def test_sparse_solver_non_convergence_is_a_model_error(monkeypatch):
+    """ARPACK giving up (as on a 1e9 m wing) is reported as the model's scaling, not a crash."""
+    import scipy.sparse.linalg
+
+    def no_convergence(*args, **kwargs):
+        raise scipy.sparse.linalg.ArpackNoConvergence(
+            "No convergence", np.zeros(0), np.zeros((0, 0))
+        )
+
+    monkeypatch.setattr(scipy.sparse.linalg, "eigsh", no_convergence)
+    n = 6
+    K = sp.diags_array([2.0] * n) - sp.diags_array([1.0] * (n - 1), offsets=1)
+    K = sp.csr_array(K + K.T - sp.diags_array([2.0] * n))
+    model = StructuralModel(M=sp.eye_array(n, format="csr"), K=K, C=sp.csr_array((n, n)))
+    with pytest.raises(
+        ModelError, match=r"model: the sparse eigen-solver \(ARPACK\) did not converge"
+    ):
+        modal_analysis(model, n_modes=2)

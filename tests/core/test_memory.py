@@ -27,6 +27,14 @@ def test_a_bad_budget_and_a_step_over_it_are_named(monkeypatch) -> None:
     monkeypatch.setenv("FUSEVIB_MAX_MEMORY", "1G")
     check_memory(2**30, "exactly the budget")
     with pytest.raises(
-        ValidationError, match=r"big step need about 1\.00 GiB, more than the 1\.00"
+        ValidationError,
+        match=r"big step need about 1\.00 GiB, more than the 1\.00 GiB allowed by "
+        r"FUSEVIB_MAX_MEMORY=1G; choose a smaller problem",
     ):
         check_memory(2**30 + 1, "big step")
+    monkeypatch.setenv("FUSEVIB_MAX_MEMORY", "100M")
+    with pytest.raises(ValidationError, match=r"about 200\.0 MiB, more than the 100\.0 MiB"):
+        check_memory(200 * 2**20, "a step")
+    monkeypatch.delenv("FUSEVIB_MAX_MEMORY")
+    with pytest.raises(ValidationError, match=r"allowed \(50% of this machine's memory; FUSEVIB"):
+        check_memory(physical_memory_bytes(), "all of it")

@@ -10,6 +10,7 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.sensing.mode_basis import ModeBasis
 from fusevib.sensing.piezo import PatchLayout, patch_voltages
 from fusevib.sensing.reconstruction import (
+    Boundary,
     Method,
     ThesisCorrection,
     reconstruct,
@@ -83,8 +84,17 @@ def test_reconstruction_options_are_checked() -> None:
         reconstruct(v, layout, method=Method.MODAL)
     with pytest.raises(ValidationError, match="correction: the correction factor belongs"):
         reconstruct(v, layout, correction=ThesisCorrection())
-    with pytest.raises(ValidationError, match=r"correction: patch numbers must be 1 to 4"):
+    with pytest.raises(ValidationError, match=r"30-patch layout; this layout has 4 patches"):
         reconstruct(v, layout, method=Method.THESIS, correction=ThesisCorrection())
+    with pytest.raises(
+        ValidationError,
+        match=r"correction: patch numbers must be 1 to 4 \(the layout.s patches\), got 5",
+    ):
+        reconstruct(v, layout, method=Method.THESIS, correction=ThesisCorrection(references={5: 1}))
+    with pytest.raises(ValidationError, match=r"boundary: clamped-clamped needs at least 3"):
+        reconstruct(
+            v[:, :2], PatchLayout.uniform(0.0, 1.0, 2, h_b=0.01), boundary=Boundary.CLAMPED_CLAMPED
+        )
     other = ModeBasis.uniform_beam(PatchLayout.uniform(0.0, 1.0, 6, h_b=0.01), 1, 3)
     with pytest.raises(ValidationError, match=r"modes: expected shapes at the 5 patch boundaries"):
         reconstruct(v, layout, method=Method.MODAL, modes=other)

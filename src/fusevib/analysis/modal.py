@@ -100,14 +100,21 @@ def _undamped_modes(model: StructuralModel, n_modes: int | None) -> tuple[FloatA
         # A fixed starting vector: ARPACK's default is random, and results must not change
         # from run to run (reports are byte-identical).
         start = np.random.default_rng(0).standard_normal(n)
-        eigvals, modes = scipy.sparse.linalg.eigsh(
-            sp.csc_array(model.K),
-            k=n_modes,
-            M=sp.csc_array(model.M),
-            sigma=sigma,
-            which="LM",
-            v0=start,
-        )
+        try:
+            eigvals, modes = scipy.sparse.linalg.eigsh(
+                sp.csc_array(model.K),
+                k=n_modes,
+                M=sp.csc_array(model.M),
+                sigma=sigma,
+                which="LM",
+                v0=start,
+            )
+        except scipy.sparse.linalg.ArpackNoConvergence as exc:
+            raise ModelError(
+                f"model: the sparse eigen-solver (ARPACK) did not converge on the lowest "
+                f"{n_modes} modes of the {n}-DOF model ({len(exc.eigenvalues)} converged); "
+                "the model is badly scaled: check its sizes and units (m, kg, N/m^2)"
+            ) from None
         order = np.argsort(eigvals)
         eigvals, modes = eigvals[order], modes[:, order]
         Md = model.M

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from fusevib.cli.app import app
+from fusevib.cli.options import flag_names
 from fusevib.loads.gusts import GustDirection
 from fusevib.loads.turbulence import Severity, Specification, SpectrumModel
 
@@ -67,7 +68,8 @@ def gust_turbulence(
         model=model,
         specification=specification,
     )
-    write_signals_csv(target, generate(field, duration_s=duration, dt=dt, seed=seed))
+    with flag_names(dt="--dt", duration="--duration", columns="--dt", seed="--seed"):
+        write_signals_csv(target, generate(field, duration_s=duration, dt=dt, seed=seed))
 
 
 @gust_app.command("discrete")
@@ -104,15 +106,16 @@ def gust_discrete(
     from fusevib.loads.gusts import one_minus_cosine_gust
 
     target = check_writable(out, "--out")
-    gust = one_minus_cosine_gust(
-        gradient_length,
-        airspeed,
-        duration_s=duration,
-        dt=dt,
-        amplitude_m_s=amplitude,
-        altitude_m=altitude,
-        alleviation=alleviation,
-        start_s=start,
-        direction=direction,
-    )
-    write_signals_csv(target, gust)
+    with flag_names(dt="--dt", duration="--duration", columns="--dt"):
+        gust = one_minus_cosine_gust(
+            gradient_length,
+            airspeed,
+            duration_s=duration,
+            dt=dt,
+            amplitude_m_s=amplitude,
+            altitude_m=altitude,
+            alleviation=alleviation,
+            start_s=start,
+            direction=direction,
+        )
+        write_signals_csv(target, gust)

@@ -66,7 +66,10 @@ def init_example_data(
 
     Example: fusevib init example-data fusevib-examples
     """
+    from fusevib.cli.options import flag_names
     from fusevib.io.example_data import write_example_data
 
-    for path in write_example_data(directory, seed=seed):
+    with flag_names(directory="DIR", seed="--seed"):
+        written = write_example_data(directory, seed=seed)
+    for path in written:
         typer.echo(str(path))

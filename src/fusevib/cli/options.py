@@ -131,7 +131,8 @@ def read_aircraft_model(path: Path) -> AircraftModel:
     from fusevib.io.aircraft_file import read_aircraft
     from fusevib.structure.fe.aircraft_model import build_aircraft
 
-    return build_aircraft(read_aircraft(path))
+    with file_argument("AIRCRAFT"):
+        return build_aircraft(read_aircraft(path))
 
 
 def parse_order(text: str) -> int | None:

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from fusevib.cli.app import app
-from fusevib.cli.options import file_argument
+from fusevib.cli.options import file_argument, flag_names
 from fusevib.core.exceptions import FusevibError
 from fusevib.sensing.reconstruction import Boundary
 from fusevib.sensing.reconstruction import Method as ReconstructionMethod
@@ -51,8 +51,8 @@ def shape(
         float | None,
         typer.Option(
             "--thesis-correction",
-            help="thesis only: apply its Appendix B correction factor with this divisor "
-            "(the source's value is illegible; 1 is its legible lines).",
+            help="thesis only, on its 30-patch layout: apply its Appendix B correction factor "
+            "with this divisor (the source's value is illegible; 1 is its legible lines).",
         ),
     ] = None,
 ) -> None:
@@ -98,9 +98,10 @@ def shape(
         if method is not ReconstructionMethod.THESIS:
             raise FusevibError("--thesis-correction: only with --method thesis")
         fix = ThesisCorrection(divisor=correction)
-    result = reconstruct(
-        record.values, patches, boundary=boundary, method=method, modes=basis, correction=fix
-    )
+    with flag_names(correction="--thesis-correction", boundary="--boundary"):
+        result = reconstruct(
+            record.values, patches, boundary=boundary, method=method, modes=basis, correction=fix
+        )
     if target is not None:
         header = [f"w@{x:.6g}" for x in result.x]
         write_columns_csv(target, header, result.deflection)

@@ -55,8 +55,20 @@ def check_memory(n_bytes: float, what: str, *, advice: str = "a smaller problem"
     """
     budget = memory_budget()
     if n_bytes > budget:
-        raise ValidationError(
-            f"{what} need about {n_bytes / 2**30:.2f} GiB, more than the "
-            f"{budget / 2**30:.2f} GiB allowed ({ENVIRONMENT}, or "
-            f"{DEFAULT_FRACTION:.0%} of this machine's memory); choose {advice}"
+        given = os.environ.get(ENVIRONMENT, "").strip()
+        source = (
+            f"by {ENVIRONMENT}={given}"
+            if given
+            else f"({DEFAULT_FRACTION:.0%} of this machine's memory; {ENVIRONMENT} sets it)"
         )
+        raise ValidationError(
+            f"{what} need about {_size(n_bytes)}, more than the {_size(budget)} allowed "
+            f"{source}; choose {advice}"
+        )
+
+
+def _size(n_bytes: float) -> str:
+    """Say a size in GiB, or in MiB below 1 GiB (``"23.84 GiB"``, ``"100.0 MiB"``)."""
+    if n_bytes >= 2**30:
+        return f"{n_bytes / 2**30:.2f} GiB"
+    return f"{n_bytes / 2**20:.1f} MiB"

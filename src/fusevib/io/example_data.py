@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.validation import FloatArray
+from fusevib.core.validation import FloatArray, as_count
 from fusevib.io.atomic import atomic_write_text
 from fusevib.io.tables import columns_csv_text
 
@@ -266,13 +266,14 @@ def write_example_data(directory: str | os.PathLike[str], *, seed: int = 0) -> l
         If ``directory`` is not a directory, or already holds one of the files (nothing is
         written then: a user's file is never replaced).
     """
+    as_count(seed, "seed")
     target = Path(directory)
     if target.exists() and not target.is_dir():
-        raise ValidationError(f"DIR: {str(target)!r} is not a directory, expected a directory")
+        raise ValidationError(f"directory: {str(target)!r} is not a directory, expected a directory")
     existing = [name for name in EXAMPLE_FILES if os.path.lexists(target / name)]
     if existing:
         raise ValidationError(
-            f"DIR: {str(target)!r} already holds {', '.join(existing)}; expected a directory "
+            f"directory: {str(target)!r} already holds {', '.join(existing)}; expected a directory "
             "without the example files (remove them or choose another directory)"
         )
     target.mkdir(parents=True, exist_ok=True)

@@ -10,9 +10,33 @@ from collections.abc import Sequence
 import numpy as np
 
 from fusevib.core.exceptions import DimensionError
+from fusevib.core.memory import check_memory
 from fusevib.core.signals import TimeSignals
 from fusevib.core.validation import FloatArray
 from fusevib.io.atomic import atomic_write_text
+
+#: Peak bytes of memory per number while a CSV text is built: the ``repr`` string (about 70
+#: bytes as a Python object), its slot in the row list, and its share of the final text.
+CSV_BYTES_PER_VALUE = 120
+
+
+def check_csv_memory(n_rows: int, n_columns: int, what: str, *, advice: str) -> None:
+    """Refuse a CSV table whose text would not fit the memory budget, before it is built.
+
+    Parameters
+    ----------
+    n_rows, n_columns : int
+        Size of the table.
+    what : str
+        The argument that sized it, for the message (``"--dt"``).
+    advice : str
+        What to choose instead.
+    """
+    check_memory(
+        float(n_rows) * n_columns * CSV_BYTES_PER_VALUE,
+        f"{what}: {n_rows} rows of {n_columns} columns as CSV text",
+        advice=advice,
+    )
 
 
 def columns_csv_text(header: Sequence[str], columns: FloatArray) -> str:
@@ -26,6 +50,7 @@ def columns_csv_text(header: Sequence[str], columns: FloatArray) -> str:
         raise DimensionError(
             f"columns: expected shape (n_rows, {len(header)}) to match the header, got {data.shape}"
         )
+    check_csv_memory(data.shape[0], data.shape[1], "columns", advice="fewer rows")
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)

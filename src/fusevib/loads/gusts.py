@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.memory import check_memory
 from fusevib.core.signals import TimeSignals
 from fusevib.core.validation import as_scalar
 
@@ -107,7 +108,14 @@ def one_minus_cosine_gust(
         if amplitude_m_s is None
         else as_scalar(amplitude_m_s, "amplitude", positive=True, unit="m/s")
     )
-    time = step * np.arange(math.floor(T / step + 1e-9) + 1, dtype=float)
+    n_samples = math.floor(T / step + 1e-9) + 1
+    # time, the gust and their CSV-bound copies: a few float64 arrays of n_samples
+    check_memory(
+        4 * 8.0 * n_samples,
+        f"dt: {n_samples} samples of {T:g} s",
+        advice="a larger dt or a shorter duration",
+    )
+    time = step * np.arange(n_samples, dtype=float)
     s = V * (time - t0)
     inside = (s >= 0.0) & (s <= 2.0 * H)
     upward = np.where(inside, 0.5 * U * (1.0 - np.cos(np.pi * s / H)), 0.0)

@@ -47,6 +47,7 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.memory import check_memory
 from fusevib.core.recursion import linear_scan
 from fusevib.core.signals import TimeSignals
 from fusevib.core.validation import ArrayInput, FloatArray, as_scalar, as_vector
@@ -416,6 +417,7 @@ def generate(field: TurbulenceField, *, duration_s: float, dt: float, seed: int)
     if step > T:
         raise ValidationError(f"dt: expected at most the duration ({T} s), got {step} s")
     n_samples = math.floor(T / step + 1e-9) + 1
+    _check_samples(n_samples, [field], f"dt: {n_samples} samples of {T:g} s")
     return _simulate([field], np.zeros(n_samples, dtype=int), step, seed)
 
 
@@ -476,6 +478,18 @@ def generate_profile(
         for i in starts
     ]
     return _simulate(fields, run_index, step, seed)
+
+
+#: Arrays of (n_samples, n_states) alive at once while a record is drawn: the normal draws,
+#: the noise and the states.
+_STATE_ARRAYS = 3
+
+
+def _check_samples(n_samples: int, fields: list[TurbulenceField], what: str) -> None:
+    """Refuse a record whose arrays would not fit the memory budget, before drawing it."""
+    n_states = max(forming_filter(field)[0].shape[0] for field in fields)
+    per_sample = 8.0 * (_STATE_ARRAYS * n_states + len(COMPONENTS) + 2)
+    check_memory(n_samples * per_sample, what, advice="a larger dt or a shorter duration")
 
 
 def _simulate(

@@ -61,6 +61,8 @@ class Method(enum.Enum):
     MODAL = "modal"
 
 
+#: Patches on the thesis's wing (Table 9), the layout Appendix B refers to.
+THESIS_PATCHES = 30
 #: The thesis's Appendix B: the patch (1-based, of 30) whose slope is added to each later patch.
 APPENDIX_B_REFERENCES = {
     17: 16, 18: 16, 19: 16, 20: 17, 21: 17, 22: 17, 23: 16,
@@ -86,6 +88,12 @@ class ThesisCorrection:
     def apply(self, slopes: FloatArray) -> FloatArray:
         """Corrected segment slopes, shape (n_samples, n_patches)."""
         n = slopes.shape[1]
+        if self.references == APPENDIX_B_REFERENCES and n != THESIS_PATCHES:
+            raise ValidationError(
+                f"correction: Appendix B's references (patches 16 to 30) are for the thesis's "
+                f"{THESIS_PATCHES}-patch layout; this layout has {n} patches: give references "
+                "for it, or apply no correction"
+            )
         bad = [p for pair in self.references.items() for p in pair if not 1 <= p <= n]
         if bad:
             raise ValidationError(
@@ -188,6 +196,11 @@ def reconstruct(
     return Deflection(x=x, deflection=w, slope=slope)
 
 
+#: Fewest patches a clamped-clamped deflection can be rebuilt from: two end conditions fix two
+#: of the slope changes, so two patches give only the zero deflection.
+CLAMPED_MIN_PATCHES = 3
+
+
 def _clamp_far_end(change: FloatArray, lengths: FloatArray) -> FloatArray:
     """Smallest correction of the slope changes giving ``w'(x_n) = 0`` and ``w(x_n) = 0``.
 
@@ -197,6 +210,11 @@ def _clamp_far_end(change: FloatArray, lengths: FloatArray) -> FloatArray:
     ``d - G^T (G G^T)^-1 G d``.
     """
     n = lengths.size
+    if n < CLAMPED_MIN_PATCHES:
+        raise ValidationError(
+            f"boundary: clamped-clamped needs at least {CLAMPED_MIN_PATCHES} patches (its two "
+            f"far-end conditions leave n - 2 free slope changes), the layout has {n}"
+        )
     tail = np.concatenate([np.cumsum(lengths[::-1])[::-1][1:], [0.0]])  # sum of l_j for j > i
     G = np.vstack([np.ones(n), 0.5 * lengths + tail])
     scale = np.array([1.0, 1.0 / float(np.sum(lengths))])[:, None]

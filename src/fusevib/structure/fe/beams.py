@@ -19,6 +19,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.memory import check_memory
 from fusevib.core.validation import ArrayInput
 from fusevib.structure.aircraft import SectionProperties
 
@@ -43,6 +44,32 @@ class BeamMesh:
     coordinates: np.ndarray
     K: sp.csr_array
     M: sp.csr_array
+
+
+#: Copies of the element triplets alive while the sparse matrices are assembled: the triplets,
+#: the COO and CSR arrays, the transformed products and their symmetric parts.
+ASSEMBLY_COPIES = 6
+
+
+def check_mesh_memory(n_elements: int, k_entries: int, m_entries: int, kind: str) -> None:
+    """Refuse a mesh whose assembly would not fit the memory budget, before it is built.
+
+    Parameters
+    ----------
+    n_elements : int
+        Elements in the mesh.
+    k_entries, m_entries : int
+        Sparse stiffness and mass entries per element (pyfe3d's ``KC0_SPARSE_SIZE`` and
+        ``M_SPARSE_SIZE``).
+    kind : str
+        ``"beam"`` or ``"plate"``, for the message.
+    """
+    per_element = ASSEMBLY_COPIES * 24.0 * (k_entries + m_entries)  # row, column, value
+    check_memory(
+        n_elements * per_element,
+        f"wing.n_elements: {n_elements} {kind} elements",
+        advice="fewer elements (a few hundred per wing converge the low modes)",
+    )
 
 
 def beam_mesh(
@@ -84,6 +111,7 @@ def beam_mesh(
     coords = p0 + np.linspace(0.0, 1.0, n_nodes)[:, None] * axis[None, :]
     data = BeamCData()
     probe = BeamCProbe()
+    check_mesh_memory(n_elements, data.KC0_SPARSE_SIZE, data.M_SPARSE_SIZE, "beam")
     size_k, size_m = data.KC0_SPARSE_SIZE * n_elements, data.M_SPARSE_SIZE * n_elements
     Kr, Kc, Kv = np.zeros(size_k, np.int64), np.zeros(size_k, np.int64), np.zeros(size_k)
     Mr, Mc, Mv = np.zeros(size_m, np.int64), np.zeros(size_m, np.int64), np.zeros(size_m)

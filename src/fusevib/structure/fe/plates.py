@@ -27,6 +27,7 @@ import scipy.sparse as sp
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.structure.aircraft import SolidSection
+from fusevib.structure.fe.beams import check_mesh_memory
 
 DOF = 6
 
@@ -85,6 +86,9 @@ def plate_mesh(
             f"must be larger than the thickness {solid.thickness:.4g} m (smaller ones are in "
             "the thick-plate regime of the Quad4 element); use fewer elements"
         )
+    check_mesh_memory(
+        n_span * n_chord, Quad4Data().KC0_SPARSE_SIZE, Quad4Data().M_SPARSE_SIZE, "plate"
+    )
     ys = np.linspace(root_y, tip_y, n_span + 1)
     xs = np.linspace(0.5 * chord, -0.5 * chord, n_chord + 1)
     grid = np.arange((n_span + 1) * (n_chord + 1)).reshape(n_span + 1, n_chord + 1)
