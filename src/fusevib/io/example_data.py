@@ -269,7 +269,9 @@ def write_example_data(directory: str | os.PathLike[str], *, seed: int = 0) -> l
     as_count(seed, "seed")
     target = Path(directory)
     if target.exists() and not target.is_dir():
-        raise ValidationError(f"directory: {str(target)!r} is not a directory, expected a directory")
+        raise ValidationError(
+            f"directory: {str(target)!r} is not a directory, expected a directory"
+        )
     existing = [name for name in EXAMPLE_FILES if os.path.lexists(target / name)]
     if existing:
         raise ValidationError(
