@@ -138,7 +138,7 @@ def _bad_files(folder: Path) -> dict[str, tuple[Path, list[str], str]]:
         "nan": (
             _write(folder / "nan.csv", "time,F1,F3,z", nan),
             args,
-            "column 'z' has a NaN or infinite value at data row 11",
+            "line 12, column 'z' has a NaN or infinite value",
         ),
         "uneven": (
             _write(folder / "uneven.csv", "time,F1,F3,z", uneven),

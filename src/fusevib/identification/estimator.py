@@ -255,6 +255,7 @@ class SubspaceID(BaseEstimator):
             future=future,
             max_order=largest,
             feedthrough=self.feedthrough,
+            given_order=None if self.order == "auto" else largest,
         )
 
     def _realise(self, data: Experiments, projection: Projection, order: int) -> SubspaceEstimate:

@@ -117,17 +117,26 @@ def _auto_cap(data: Experiments) -> int:
 
 
 def choose_horizon(
-    data: Experiments, max_order: int, *, feedthrough: bool, bank: GramBank | None = None
+    data: Experiments,
+    max_order: int,
+    *,
+    feedthrough: bool,
+    bank: GramBank | None = None,
+    given_order: int | None = None,
 ) -> tuple[int, int, FloatArray | None]:
-    """Past and future horizons: the ARX-AIC order, and at least what ``max_order`` states need.
+    """Past and future horizons: the ARX-AIC order, and at least what the states need.
 
-    The order is bounded by the rank of ``L32``, whose ``future * n_outputs`` rows and
-    ``past * (n_inputs + n_outputs)`` columns must both exceed ``max_order``.
+    The order is bounded by the rank of ``L32``, whose ``future * n_outputs`` rows must exceed
+    ``max_order``; a ``given_order`` (one the user chose, not searched for) also needs
+    ``past * (n_inputs + n_outputs)`` columns above it. An automatic order is counted among
+    the singular values the horizons give, so it never exceeds that rank.
     """
     order, aic = arx_aic_order(data, _auto_cap(data), feedthrough=feedthrough, bank=bank)
     needed = math.ceil((max_order + 1) / data.n_outputs)
     future = max(order, needed, 2)
-    past = max(order, 2, math.ceil((max_order + 1) / (data.n_inputs + data.n_outputs)))
+    past = max(order, 2)
+    if given_order is not None:
+        past = max(past, math.ceil((given_order + 1) / (data.n_inputs + data.n_outputs)))
     return past, future, aic
 
 
@@ -221,8 +230,13 @@ def project(
     future: int | None,
     max_order: int,
     feedthrough: bool,
+    given_order: int | None = None,
 ) -> Projection:
-    """Run steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD."""
+    """Run steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD.
+
+    ``given_order`` is an order the user chose; an automatic past horizon is made long
+    enough to hold it (see :func:`choose_horizon`).
+    """
     m, p = data.n_inputs, data.n_outputs
     arx_aic: FloatArray | None = None
     records = [data.scaled_z(e) for e in range(data.n_experiments)]
@@ -232,7 +246,7 @@ def project(
         check_gram_memory(min(2 * cap, longest), m + p)
         bank = GramBank(records, min(2 * cap, longest))
         auto_past, auto_future, arx_aic = choose_horizon(
-            data, max_order, feedthrough=feedthrough, bank=bank
+            data, max_order, feedthrough=feedthrough, bank=bank, given_order=given_order
         )
         past = auto_past if past is None else past
         future = auto_future if future is None else future
