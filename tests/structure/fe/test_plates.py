@@ -70,7 +70,8 @@ def test_plate_wing_toml_checks() -> None:
     )
     with pytest.raises(
         ValidationError,
-        match=r"default, line \d+: wing.chordwise_elements: expected an integer from 4 \(narrower plate strips are too flexible in torsion\) to 100, got 2",
+        match=r"default, line \d+: wing.chordwise_elements: expected an integer from 4 "
+        r"\(narrower plate strips are too flexible in torsion\) to 100, got 2",
     ):
         parse_aircraft(narrow, source="default")
     explicit = """
