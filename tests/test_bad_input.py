@@ -1010,6 +1010,16 @@ GUARDED = ["F4-horizon-100000", "F4-horizon-3000", "F4-sparse-csv", "F4-sparse-j
            "F4-sparse-toml", "F4-n-elements-1e7", "F4-turbulence-1e8-samples",
            "F4-discrete-gust-1e12-samples"]  # fmt: skip
 PEAK_LIMIT_BYTES = 500 * 2**20
+#: Runs the CLI, then records the process's own peak resident memory (VmHWM, of the program
+#: after exec; a child's ru_maxrss would include the forked copy of the test process).
+_REPORT_PEAK = """
+import os, sys
+from fusevib.cli import main
+code = main(sys.argv[1:])
+with open("/proc/self/status") as status, open(os.environ["FUSEVIB_TEST_PEAK_FILE"], "w") as out:
+    out.write(next(line for line in status if line.startswith("VmHWM")))
+raise SystemExit(code)
+"""
 
 
 @pytest.mark.parametrize("case_id", GUARDED)
@@ -1026,17 +1036,19 @@ def test_guarded_cases_refuse_before_allocating(
     if case.setup is not None:
         case.setup(here)
     env = {k: v for k, v in os.environ.items() if k != "FUSEVIB_MAX_MEMORY"} | case.env
-    log = tmp_path / "stderr.txt"
+    log, peak = tmp_path / "stderr.txt", tmp_path / "peak.txt"
+    env["FUSEVIB_TEST_PEAK_FILE"] = str(peak)
     with log.open("wb") as stderr:
-        process = subprocess.Popen(
-            [sys.executable, "-m", "fusevib", *shlex.split(case.argv)],
+        code = subprocess.run(
+            [sys.executable, "-c", _REPORT_PEAK, *shlex.split(case.argv)],
             cwd=here,
             env=env,
             stdout=subprocess.DEVNULL,
             stderr=stderr,
-        )
-        _, status, usage = os.wait4(process.pid, 0)
-    process.returncode = os.waitstatus_to_exitcode(status)
+            check=False,
+        ).returncode
     err = log.read_text()
-    assert process.returncode == case.code, err
-    assert usage.ru_maxrss * 1024 < PEAK_LIMIT_BYTES  # ru_maxrss is in KiB on Linux
+    assert code == case.code, err
+    assert len(err.splitlines()) == 1, err
+    peak_kib = int(peak.read_text().split()[1])  # "VmHWM:   92000 kB"
+    assert peak_kib * 1024 < PEAK_LIMIT_BYTES

@@ -81,10 +81,15 @@ def test_existing_report_is_kept_when_a_rerun_fails(tmp_path, monkeypatch):
     out = tmp_path / "rep"
     out.mkdir()
     (out / "metrics.json").write_text("{}")
+    (out / ".fusevib-report").write_text("{}")  # an earlier report
     break_first_chapter(monkeypatch, lambda *a, **k: 1 / 0)
     assert main(["reproduce", "--quick", "--out", str(out)]) == 1
     assert (out / "metrics.json").read_text() == "{}"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+    # without the marker the directory is someone else's: refused before any stage runs
+    (out / ".fusevib-report").unlink()
+    assert main(["reproduce", "--quick", "--out", str(out)]) == 2
+    assert sorted(p.name for p in out.iterdir()) == ["metrics.json"]
 
 
 def test_progress_is_a_bar_on_a_terminal_and_lines_otherwise():
