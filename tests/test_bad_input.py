@@ -68,6 +68,17 @@ def _fifo(name: str) -> Callable[[Path], None]:
     return setup
 
 
+def _socket(name: str) -> Callable[[Path], None]:
+    def setup(directory: Path) -> None:
+        import socket
+
+        server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        server.bind(str(directory / name))  # the socket file stays after the close
+        server.close()
+
+    return setup
+
+
 def _symlink_to_input(name: str, target: str) -> Callable[[Path], None]:
     def setup(directory: Path) -> None:
         (directory / name).symlink_to(target)
@@ -214,11 +225,14 @@ CASES: list[Case] = [
         r"--out: directory 'nowhere' does not exist",
     ),
     # F3: what sits at the output path
+    # A device is only checked (tests/io/test_atomic.py): a regression here would replace
+    # /dev/null on the test machine, so the CLI case uses a socket the test owns.
     Case(
-        "F3-out-dev-null",
-        f"{SIM} --out /dev/null",
+        "F3-out-socket",
+        f"{SIM} --out sock",
         USAGE,
-        r"--out: '/dev/null' is not a regular file",
+        r"--out: 'sock' is not a regular file",
+        setup=_socket("sock"),
     ),
     Case(
         "F3-out-fifo",
