@@ -24,24 +24,11 @@ from fusevib.io.layout_file import read_layout
 from fusevib.io.models import StoredModel, model_to_dict, read_model
 from fusevib.prediction.predictor import FuselagePredictor
 from fusevib.prediction.predictor_file import load_predictor, predictor_to_dict
+from tests.io.test_layout_file import LAYOUT
 
 SETTINGS = settings(
     max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
-LAYOUT = """\
-h31 = 0.4e9
-h_s = 2e-3
-h_b = 0.02
-
-[[patch]]
-x_start = 0.0
-x_end = 0.1
-
-[[patch]]
-x_start = 0.1
-x_end = 0.25
-h31 = 0.38e9
-"""
 
 
 @pytest.fixture(scope="module")

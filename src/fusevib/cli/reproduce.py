@@ -37,11 +37,8 @@ def reproduce(
     Example: fusevib reproduce --out fusevib-report
     """
     from fusevib.cli.options import flag_names
-    from fusevib.report.directory import check_report_directory
     from fusevib.report.reproduce import run_reproduce
 
-    with flag_names(out="--out", force="--force"):
-        check_report_directory(out, force=force)
     err = Console(stderr=True, highlight=False)
     with stage_progress(err) as progress, flag_names(out="--out", force="--force"):
         result = run_reproduce(out, quick=quick, force=force, progress=progress)

@@ -86,9 +86,8 @@ def plate_mesh(
             f"must be larger than the thickness {solid.thickness:.4g} m (smaller ones are in "
             "the thick-plate regime of the Quad4 element); use fewer elements"
         )
-    check_mesh_memory(
-        n_span * n_chord, Quad4Data().KC0_SPARSE_SIZE, Quad4Data().M_SPARSE_SIZE, "plate"
-    )
+    data, probe = Quad4Data(), Quad4Probe()
+    check_mesh_memory(n_span * n_chord, data.KC0_SPARSE_SIZE, data.M_SPARSE_SIZE, "plate")
     ys = np.linspace(root_y, tip_y, n_span + 1)
     xs = np.linspace(0.5 * chord, -0.5 * chord, n_chord + 1)
     grid = np.arange((n_span + 1) * (n_chord + 1)).reshape(n_span + 1, n_chord + 1)
@@ -97,7 +96,6 @@ def plate_mesh(
     coords[:, 1] = np.repeat(ys, n_chord + 1)
     flat = coords.flatten()
     prop = isotropic_plate(thickness=solid.thickness, E=solid.E, nu=solid.nu, rho=solid.rho)
-    data, probe = Quad4Data(), Quad4Probe()
     n_el = n_span * n_chord
     size_k, size_m = data.KC0_SPARSE_SIZE * n_el, data.M_SPARSE_SIZE * n_el
     Kr, Kc, Kv = np.zeros(size_k, np.int64), np.zeros(size_k, np.int64), np.zeros(size_k)
