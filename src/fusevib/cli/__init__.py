@@ -23,6 +23,10 @@ COMMAND_MODULES: tuple[str, ...] = (
     "predictor",  # predictor fit, predictor eval
     "init",  # init aircraft
     "mount",  # mount; init payload
+    "gvt_frf",  # frf-estimate, identify-frf
+    "modes",
+    "update",
+    "campaign",
 )
 
 for _module in COMMAND_MODULES:
