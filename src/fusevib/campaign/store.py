@@ -30,7 +30,6 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-import dask.array as da
 import numpy as np
 import xarray as xr
 
@@ -89,6 +88,10 @@ def template(spec: CampaignSpec) -> xr.Dataset:
         "dof": np.array(spec.dofs, dtype=object),
         "n_patches": ("layout", np.array([c.n_patches for c in spec.sweep.layout])),
     }
+
+    import dask.array
+
+    da: Any = dask.array
 
     def lazy(with_dof: bool) -> Any:
         full = (*shape, n_dof) if with_dof else shape
@@ -154,7 +157,8 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
     -------
     xarray.Dataset
     """
-    return xr.open_zarr(Path(path), consolidated=False, chunks=None)
+    ds: xr.Dataset = xr.open_zarr(Path(path), consolidated=False, chunks=None)
+    return ds
 
 
 def prepare_store(path: str | os.PathLike[str], spec: CampaignSpec, *, force: bool) -> bool:

@@ -200,7 +200,9 @@ def fit_task(spec: CampaignSpec, train: tuple[Case, ...]) -> FitResult:
     return FitResult(predictor, tuple(entries))
 
 
-def score_task(spec: CampaignSpec, case: Case, predictor: FuselagePredictor) -> CaseResult:
+def score_task(
+    spec: CampaignSpec, case: Case, predictor: FuselagePredictor | FitResult
+) -> CaseResult:
     """Fly a case and score a predictor on it.
 
     Parameters
@@ -209,14 +211,16 @@ def score_task(spec: CampaignSpec, case: Case, predictor: FuselagePredictor) -> 
         The campaign.
     case : Case
         The case.
-    predictor : FuselagePredictor
-        Fitted, with the campaign's outputs.
+    predictor : FuselagePredictor or FitResult
+        Fitted, with the campaign's outputs (or the fit task's result that holds it).
 
     Returns
     -------
     CaseResult
         ``fit_percent`` NaN for the DOFs that did not move (RMS below :data:`MOVED_RMS`).
     """
+    if isinstance(predictor, FitResult):
+        predictor = predictor.predictor
     record = fly_case(spec, case)
     rms, sensor_rms = _rms(record, spec)
     scores = predictor.score_outputs(record.sensors, record.fuselage)

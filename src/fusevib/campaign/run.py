@@ -1,0 +1,388 @@
+"""Run a campaign on a ``dask.distributed`` cluster: :func:`run_campaign`.
+
+By default fusevib starts a :class:`distributed.LocalCluster` on this machine (worker
+processes, one per core, one thread each, BLAS limited to one thread in each) and stops it at
+the end; ``scheduler="tcp://host:8786"`` connects to an existing cluster instead. Tasks are
+submitted through a window (a few per worker in flight), so neither the scheduler nor the
+client ever holds the whole campaign; each result is written into the store by this (the
+client) process as it arrives, so there is one writer. A rerun with the same spec resumes:
+only the cases not done are submitted, and a group whose predictor was saved
+(``DIR/predictors/<group>.json``) is not fitted again.
+
+A SIGINT or SIGTERM that arrives while a case is being written is held until the write is
+over, so an interrupted run leaves a store a rerun resumes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import os
+import signal
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from types import FrameType
+from typing import TYPE_CHECKING, Any
+
+from fusevib.campaign.cases import Case, groups
+from fusevib.campaign.spec import CampaignSpec, TaskKind
+from fusevib.campaign.store import STORE_NAME, done_mask, pending_cases, prepare_store, write_result
+from fusevib.campaign.task import CaseResult, FitResult, fit_task, fly_task, score_task
+from fusevib.core.exceptions import ValidationError
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+#: Seconds to wait for an existing scheduler to answer, and for it to have a worker.
+CONNECT_TIMEOUT_S = 10.0
+#: Tasks in flight per worker.
+TASKS_PER_WORKER = 3
+#: BLAS and OpenMP threads in each worker process (one task per core already).
+WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+PREDICTORS_DIR = "predictors"
+
+Progress = Callable[[int, int], None]
+
+
+@dataclass(frozen=True)
+class CampaignResult:
+    """What a run did and where it wrote.
+
+    Attributes
+    ----------
+    out_dir : Path
+        The campaign directory.
+    store : Path
+        ``out_dir / "campaign.zarr"``.
+    n_cases : int
+        Cases of the campaign.
+    n_done_before : int
+        Cases already done when this run started (a resumed run).
+    n_submitted : int
+        Tasks this run submitted to the cluster (fits and cases).
+    n_workers : int
+        Workers of the cluster.
+    elapsed_s : float
+        Wall-clock time of the run (s), cluster start and stop included.
+    outputs : tuple of Path
+        The summary tables and figures written into ``out_dir``.
+    """
+
+    out_dir: Path
+    store: Path
+    n_cases: int
+    n_done_before: int
+    n_submitted: int
+    n_workers: int
+    elapsed_s: float
+    outputs: tuple[Path, ...]
+
+    def dataset(self) -> xr.Dataset:
+        """Open the results (lazily)."""
+        from fusevib.campaign.store import open_results
+
+        return open_results(self.store)
+
+
+@contextlib.contextmanager
+def _held_signals() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM while a case is written; deliver them after it."""
+    received: list[int] = []
+
+    def hold(signum: int, frame: FrameType | None) -> None:
+        received.append(signum)
+
+    try:
+        previous = {s: signal.signal(s, hold) for s in (signal.SIGINT, signal.SIGTERM)}
+    except ValueError:  # not the main thread: nothing to hold
+        yield
+        return
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        for signum in received[:1]:
+            signal.raise_signal(signum)
+
+
+def _distributed() -> Any:
+    """Return the ``distributed`` module (typed ``Any``: it ships incomplete annotations)."""
+    import distributed
+
+    return distributed
+
+
+@contextlib.contextmanager
+def connect(workers: int | None = None, scheduler: str | None = None) -> Iterator[Any]:
+    """Yield a :class:`distributed.Client`: on a new local cluster, or on ``scheduler``.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes of the local cluster (one thread each); default one per core.
+    scheduler : str, optional
+        Address of an existing scheduler (``tcp://host:8786``) instead.
+
+    Yields
+    ------
+    distributed.Client
+        Closed, and the local cluster stopped, on the way out.
+    """
+    dist = _distributed()
+    Client, LocalCluster = dist.Client, dist.LocalCluster
+    if scheduler is not None:
+        if workers is not None:
+            raise ValidationError("workers: give workers or scheduler, not both")
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ValidationError(
+                f"scheduler: cannot connect to {scheduler!r} within {CONNECT_TIMEOUT_S:g} s "
+                f"({type(exc).__name__}: {' '.join(str(exc).split())[:120]})"
+            ) from None
+        try:
+            try:
+                client.wait_for_workers(1, timeout=CONNECT_TIMEOUT_S)
+            except TimeoutError:
+                raise ValidationError(
+                    f"scheduler: {scheduler!r} has no worker after {CONNECT_TIMEOUT_S:g} s"
+                ) from None
+            yield client
+        finally:
+            client.close()
+        return
+    count = (os.cpu_count() or 1) if workers is None else workers
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise ValidationError(f"workers: expected a positive integer, got {workers!r}")
+    cluster = LocalCluster(
+        n_workers=count,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+        env=WORKER_ENV,
+    )
+    try:
+        client = Client(cluster, set_as_default=False)
+        try:
+            yield client
+        finally:
+            client.close()
+    finally:
+        cluster.close()
+
+
+def _check_out_dir(out_dir: Path, force: bool) -> None:
+    """Refuse an out_dir that is not new, empty or a campaign's, unless ``force``."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ValidationError(f"out: {str(out_dir)!r} is not a directory")
+    if not out_dir.exists():
+        parent = out_dir.parent
+        if not parent.is_dir() or not os.access(parent, os.W_OK):
+            raise ValidationError(
+                f"out: cannot create {str(out_dir)!r}: {str(parent)!r} is not a writable directory"
+            )
+        return
+    if not os.access(out_dir, os.W_OK):
+        raise ValidationError(f"out: {str(out_dir)!r} is not writable")
+    if any(out_dir.iterdir()) and not (out_dir / STORE_NAME).exists() and not force:
+        raise ValidationError(
+            f"out: {str(out_dir)!r} is not empty and holds no campaign; choose another "
+            "directory, or use force to write into it"
+        )
+
+
+def run_campaign(
+    spec: CampaignSpec,
+    out_dir: str | os.PathLike[str],
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    force: bool = False,
+    progress: Progress | None = None,
+) -> CampaignResult:
+    """Run (or resume) a campaign and write its dataset, summary table and figures.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign (:func:`fusevib.campaign.read_campaign`).
+    out_dir : path-like
+        The campaign directory: new, empty, or holding this campaign (resumed).
+    workers : int, optional
+        Worker processes of the local cluster fusevib starts (default one per core).
+    scheduler : str, optional
+        Address of an existing ``dask.distributed`` scheduler to run on instead.
+    force : bool, default False
+        Replace a campaign of a different spec in ``out_dir``, or write into a non-empty
+        directory that holds none.
+    progress : callable, optional
+        Called as ``progress(cases_done, n_cases)`` when the run starts and after every case.
+
+    Returns
+    -------
+    CampaignResult
+    """
+    start = time.perf_counter()
+    target = Path(out_dir)
+    _check_out_dir(target, force)
+    target.mkdir(exist_ok=True)
+    store = target / STORE_NAME
+    prepare_store(store, spec, force=force)
+    done = done_mask(store)
+    n_done_before = int(done.sum())
+    report = progress or (lambda done_, total: None)
+    report(n_done_before, spec.n_cases)
+    n_submitted, n_workers = 0, 0
+    if n_done_before < spec.n_cases:
+        with connect(workers, scheduler) as client:
+            n_workers = len(client.nthreads())
+            n_submitted = _execute(client, spec, target, done, n_workers, report)
+    outputs = write_outputs(target)
+    return CampaignResult(
+        out_dir=target,
+        store=store,
+        n_cases=spec.n_cases,
+        n_done_before=n_done_before,
+        n_submitted=n_submitted,
+        n_workers=n_workers,
+        elapsed_s=time.perf_counter() - start,
+        outputs=outputs,
+    )
+
+
+def _execute(
+    client: Any,
+    spec: CampaignSpec,
+    out_dir: Path,
+    done: Any,
+    n_workers: int,
+    report: Progress,
+) -> int:
+    """Submit the cases not done, write each result as it comes; return the tasks submitted."""
+    from fusevib.prediction.predictor_file import load_predictor, save_predictor
+
+    store = out_dir / STORE_NAME
+    prefix = f"fusevib-campaign-{spec.digest[:10]}"
+    shape = spec.sweep.shape
+    finished = int(done.sum())
+    pipeline = _distributed().as_completed(loop=client.loop)
+    meta: dict[Any, tuple[str, Any]] = {}
+    queue: deque[tuple[Callable[..., CaseResult], tuple[Any, ...], Case]] = deque()
+    submitted = 0
+
+    def flat(case: Case) -> int:
+        index = 0
+        for i, n in zip(case.index, shape, strict=True):
+            index = index * n + i
+        return index
+
+    if spec.task is TaskKind.FLY:
+        queue.extend((fly_task, (spec, c), c) for c in pending_cases(spec, done))
+    elif spec.task is TaskKind.SCORE:
+        assert spec.predictor.file is not None
+        given = client.scatter(load_predictor(spec.predictor.file), hash=False)
+        queue.extend((score_task, (spec, c, given), c) for c in pending_cases(spec, done))
+    else:
+        saved_dir = out_dir / PREDICTORS_DIR
+        saved_dir.mkdir(exist_ok=True)
+        for group in groups(spec):
+            train_todo = [c for c in group.train if not done[c.index]]
+            score_todo = [c for c in group.score if not done[c.index]]
+            if not train_todo and not score_todo:
+                continue
+            saved = saved_dir / f"{group.key}.json"
+            fitted: Any
+            if saved.exists() and not train_todo:
+                fitted = client.scatter(load_predictor(saved), hash=False)
+            else:
+                fitted = client.submit(
+                    fit_task, spec, group.train, key=f"{prefix}-fit-{group.key}", pure=False
+                )
+                meta[fitted] = ("fit", (group, saved))
+                pipeline.add(fitted)
+                submitted += 1
+            queue.extend((score_task, (spec, c, fitted), c) for c in score_todo)
+    window = max(2, TASKS_PER_WORKER * n_workers)
+    in_flight = 0
+
+    def top_up() -> None:
+        nonlocal in_flight, submitted
+        while queue and in_flight < window:
+            function, args, case = queue.popleft()
+            future = client.submit(function, *args, key=f"{prefix}-case-{flat(case)}", pure=False)
+            meta[future] = ("case", case)
+            pipeline.add(future)
+            in_flight += 1
+            submitted += 1
+
+    top_up()
+    for future in pipeline:
+        kind, item = meta.pop(future)
+        if kind == "fit":
+            group, saved = item
+            result: FitResult = future.result()
+            for entry in result.train:
+                if not done[entry.index]:
+                    with _held_signals():
+                        write_result(store, entry)
+                    finished += 1
+                    report(finished, spec.n_cases)
+            save_predictor(result.predictor, saved)
+            continue
+        entry = future.result()
+        future.release()
+        with _held_signals():
+            write_result(store, entry)
+        finished += 1
+        in_flight -= 1
+        report(finished, spec.n_cases)
+        top_up()
+    if finished != spec.n_cases:  # every pending case was submitted and written
+        raise AssertionError(f"campaign: {finished} of {spec.n_cases} cases written")
+    return submitted
+
+
+def write_outputs(out_dir: str | os.PathLike[str]) -> tuple[Path, ...]:
+    """Write the summary table and the figures of the campaign in ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : path-like
+        The campaign directory (with its ``campaign.zarr``).
+
+    Returns
+    -------
+    tuple of Path
+        ``summary.csv``, ``summary.md`` and the figures.
+    """
+    from fusevib.campaign.figures import write_figures
+    from fusevib.campaign.store import open_results
+    from fusevib.campaign.summary import write_summary
+
+    target = Path(out_dir)
+    ds = open_results(target / STORE_NAME)
+    return (*write_summary(ds, target), *write_figures(ds, target))
+
+
+def estimated_tasks(spec: CampaignSpec) -> int:
+    """Tasks a fresh run of ``spec`` submits: one per case, plus one fit per group.
+
+    Parameters
+    ----------
+    spec : CampaignSpec
+        The campaign.
+
+    Returns
+    -------
+    int
+    """
+    if spec.task is TaskKind.FIT_AND_SCORE:
+        found = groups(spec)
+        return len(found) + sum(len(g.score) for g in found)
+    return math.prod(spec.sweep.shape)
