@@ -1,0 +1,205 @@
+"""Model updating: recovery of perturbed parameters, identifiability, the TOML writer."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pytest
+
+from fusevib.core.exceptions import ModelError, ValidationError
+from fusevib.gvt.fe_modes import SensorGeometry, fe_modes, wing_sensor_geometry
+from fusevib.gvt.modeset import ModeSet
+from fusevib.gvt.updating import (
+    MAX_CORRELATION,
+    SINGULAR_VALUE_RTOL,
+    IdentifiabilityError,
+    _verdict,
+    parameter_values,
+    updatable_parameters,
+    update_model,
+    with_parameters,
+    write_parameters,
+)
+from fusevib.io.aircraft_file import DEFAULT_TOML, default_aircraft, parse_aircraft
+from fusevib.structure.aircraft import AircraftConfig
+
+EI, GJ, TOP = "wing.section.EI_flap", "wing.section.GJ", "supports.top_face_stiffness"
+#: The GVT noise: 1 % (one standard deviation) on every natural frequency, and on every
+#: shape component 1 % of the mode's largest component.
+NOISE = 0.01
+
+
+def small_explicit_aircraft() -> AircraftConfig:
+    """The default aircraft with its solid section as explicit properties, 6 elements a wing."""
+    config = default_aircraft()
+    wing = dataclasses.replace(config.wing, n_elements=6, solid=None)
+    return dataclasses.replace(config, wing=wing)
+
+
+def simulated_test(
+    truth: AircraftConfig,
+    geometry: SensorGeometry,
+    labels: Sequence[str],
+    *,
+    seed: int = 0,
+    n_modes: int = 16,
+) -> ModeSet:
+    """The 'measured' modes of ``truth``: its elastic modes that move the sensors, with noise.
+
+    A mode that leaves every sensor still (to 1e-6 of the liveliest mode's norm) is one a
+    test would not find, and is left out; so are rigid-body modes (below 0.5 Hz).
+    """
+    modes = fe_modes(truth, geometry, labels, n_modes=n_modes)
+    norm = np.linalg.norm(modes.mode_shapes, axis=0)
+    seen = (modes.natural_frequencies_hz > 0.5) & (norm > 1e-6 * norm.max())
+    rng = np.random.default_rng(seed)
+    freq = modes.natural_frequencies_hz[seen] * (1.0 + NOISE * rng.standard_normal(seen.sum()))
+    shapes = modes.mode_shapes[:, seen].real
+    shapes = shapes + NOISE * np.abs(shapes).max(axis=0) * rng.standard_normal(shapes.shape)
+    order = np.argsort(freq)
+    return ModeSet(freq[order], modes.damping_ratios[seen][order], shapes[:, order], tuple(labels))
+
+
+def perturbed(config: AircraftConfig, factors: Mapping[str, float]) -> AircraftConfig:
+    """``config`` with each named parameter multiplied by its factor."""
+    start = parameter_values(config, list(factors))
+    return with_parameters(
+        config, {name: v * f for (name, f), v in zip(factors.items(), start, strict=True)}
+    )
+
+
+def test_recovers_three_parameters_perturbed_by_20_percent_within_2_percent() -> None:
+    start = small_explicit_aircraft()
+    factors = {EI: 1.2, GJ: 0.8, TOP: 1.2}
+    truth = perturbed(start, factors)
+    geometry, labels = wing_sensor_geometry(start)  # leading and trailing edges: sees torsion
+    test = simulated_test(truth, geometry, labels, seed=0)
+    result = update_model(start, test, geometry, list(factors))
+    true_values = parameter_values(truth, list(factors))
+    errors = result.updated_values / true_values - 1.0
+    assert result.all_identifiable
+    assert result.verdict == "identifiable"
+    assert np.all(np.abs(errors) < 0.02), errors
+    # The stated 1-sigma uncertainty covers the error (3 sigma), and is not vacuous.
+    assert np.all(np.abs(np.log(result.updated_values / true_values)) < 3 * result.relative_sigma)
+    assert np.all(result.relative_sigma < 0.02)
+    # Every test mode paired, the frequency residuals shrank to the noise.
+    assert result.before.unpaired_test == ()
+    assert np.sqrt(np.mean(result.frequency_errors_before**2)) > 0.05
+    assert np.sqrt(np.mean(result.frequency_errors_after**2)) < 2 * NOISE
+    assert result.cost_after < result.cost_before / 10
+    assert np.all(result.singular_values >= SINGULAR_VALUE_RTOL)
+    off = result.correlation[~np.eye(3, dtype=bool)]
+    assert np.all(np.abs(off) < MAX_CORRELATION)
+    assert result.value(EI) == result.updated_values[0]
+
+
+def test_torsion_is_not_identifiable_from_vertical_sensors_on_the_elastic_axis() -> None:
+    start = small_explicit_aircraft()
+    truth = perturbed(start, {EI: 1.2, GJ: 0.8})
+    # Vertical sensors on the wings' elastic axis only: torsion moves none of them.
+    geometry, labels = wing_sensor_geometry(start, chord_fractions=(0.0,), fuselage_points=False)
+    test = simulated_test(truth, geometry, labels, seed=0)
+    result = update_model(start, test, geometry, [EI, GJ])
+    assert not result.all_identifiable
+    assert list(result.identifiable) == [True, False]
+    assert result.singular_values[-1] < SINGULAR_VALUE_RTOL
+    # The unidentifiable direction is GJ alone.
+    assert abs(result.singular_vectors[1, -1]) > 0.99
+    assert "wing.section.GJ hardly changes the paired modes" in result.verdict
+    assert math.isnan(result.updated_values[1])
+    assert math.isnan(result.relative_sigma[1])
+    with pytest.raises(
+        IdentifiabilityError, match=r"wing\.section\.GJ: no value; not identifiable"
+    ):
+        result.value(GJ)
+    assert isinstance(IdentifiabilityError("x"), ModelError)
+    assert result.identified().keys() == {EI}
+    # EI_flap is still found: the bending modes carry it.
+    assert abs(result.value(EI) / parameter_values(truth, [EI])[0] - 1.0) < 0.02
+
+
+def test_verdict_flags_a_correlated_pair() -> None:
+    names = ("a", "b", "c")
+    corr = np.array([[1.0, 0.995, 0.1], [0.995, 1.0, 0.2], [0.1, 0.2, 1.0]])
+    ok, verdict = _verdict(names, np.array([1.0, 0.5, 0.1]), np.eye(3), corr)
+    assert list(ok) == [False, False, True]
+    assert "a and b correlate +0.9950 (|correlation| > 0.99)" in verdict
+    ok, verdict = _verdict(names, np.array([1.0, 0.5, 0.1]), np.eye(3), np.eye(3))
+    assert ok.all()
+    assert verdict == "identifiable"
+    # A null direction shared by two parameters names the combination.
+    vt = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1 / math.sqrt(2), 1 / math.sqrt(2)]])
+    ok, verdict = _verdict(names, np.array([1.0, 0.5, 1e-6]), vt, np.eye(3))
+    assert list(ok) == [True, False, False]
+    assert "b, c are not separately identifiable: changing them along +0.707 ln(b) +0.707" in (
+        verdict
+    )
+
+
+def test_needs_as_many_paired_modes_as_parameters() -> None:
+    start = small_explicit_aircraft()
+    geometry, labels = wing_sensor_geometry(start)
+    test = simulated_test(start, geometry, labels, n_modes=4)  # roll and 1st bending only
+    assert test.n_modes == 2
+    with pytest.raises(ValidationError, match=r"2 test mode.* fewer than the 3 parameters"):
+        update_model(start, test, geometry, [EI, GJ, TOP])
+
+
+def test_unknown_parameter_names_the_valid_ones() -> None:
+    config = default_aircraft()  # a solid section: EI_flap is not one of its keys
+    geometry, labels = wing_sensor_geometry(config)
+    test = simulated_test(config, geometry, labels, n_modes=4)
+    with pytest.raises(
+        ValidationError,
+        match=r"'wing\.section\.EI_flap' is not a parameter of this aircraft file .*solid.*"
+        r"expected one of wing\.section\.thickness, wing\.section\.material\.E",
+    ):
+        update_model(config, test, geometry, [EI])
+    assert updatable_parameters(small_explicit_aircraft())[:3] == (
+        "wing.section.EI_flap",
+        "wing.section.EI_chord",
+        "wing.section.GJ",
+    )
+
+
+def test_solid_section_parameters_recompute_the_beam_properties() -> None:
+    config = default_aircraft()
+    updated = with_parameters(
+        config, {"wing.section.thickness": 0.025, "wing.section.material.E": 3.0e9}
+    )
+    c, t, E = config.wing.chord, 0.025, 3.0e9
+    assert updated.wing.section.EI_flap == pytest.approx(E * c * t**3 / 12.0, rel=1e-15)
+    assert updated.wing.section.mass_per_length == pytest.approx(90.05 * c * t, rel=1e-15)
+    assert updated.wing.solid is not None
+    assert updated.wing.solid.thickness == t
+
+
+def test_write_parameters_keeps_every_other_line() -> None:
+    config = default_aircraft()
+    values = {"wing.section.thickness": 0.021234567891, "supports.top_face_stiffness": 40000.5}
+    text = write_parameters(DEFAULT_TOML, config, values)
+    old, new = DEFAULT_TOML.splitlines(), text.splitlines()
+    changed = [i for i, (a, b) in enumerate(zip(old, new, strict=True)) if a != b]
+    assert len(changed) == 2
+    for i in changed:
+        assert old[i].split("#")[1] == new[i].split("#")[1]  # comment kept
+    assert "thickness = 0.021234567891" in new[changed[0]]
+    reread = parse_aircraft(text)
+    assert list(parameter_values(reread, list(values))) == list(values.values())
+
+
+def test_write_parameters_adds_keys_the_file_leaves_to_defaults() -> None:
+    text = "# my aircraft\n[wing]\nn_elements = 6  # coarse\n"
+    config = parse_aircraft(text)
+    values = {"wing.section.material.E": 2.5e9, "fuselage.mass": 12.0}
+    written = write_parameters(text, config, values)
+    assert written.startswith(text)
+    reread = parse_aircraft(written)
+    assert list(parameter_values(reread, list(values))) == [2.5e9, 12.0]
+    assert reread.wing.solid is not None
+    assert config.wing.solid is not None
+    assert reread.wing.solid.thickness == config.wing.solid.thickness
