@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from fusevib.analysis.modal_recursion import RECORDS_PER_PASS, ModalRecursion, block_structure
 from fusevib.core.discrete import discrete_response
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.recursion import OutputPropagator, propagate, propagate_outputs
@@ -182,12 +183,17 @@ def simulate_many(
     *,
     dt: float | None = None,
     hold: Hold | str = Hold.ZOH,
+    x0s: Sequence[ArrayInput] | None = None,
 ) -> list[FloatArray]:
-    """Simulate the outputs of ``model`` from rest for several input records (a load campaign).
+    """Simulate the outputs of ``model`` for several input records (a load campaign).
 
-    The same as ``simulate(model, u, dt=dt, hold=hold, states=False).outputs.values`` for each
-    record, with the discretisation and the modal decomposition done once, and records of equal
-    length scanned together (:class:`fusevib.core.recursion.OutputPropagator`).
+    The same as ``simulate(model, u, dt=dt, hold=hold, x0=x0, states=False).outputs.values``
+    for each record (to rounding), with the discretisation done once. A model in modal form
+    (``A`` couples states in pairs at most, as every structural modal model) runs on
+    :class:`fusevib.analysis.modal_recursion.ModalRecursion`: records of equal length are
+    stacked and run together, the forcing and the outputs of each time block one matrix
+    product each, and the recursion vectorised across the records. Any other model goes
+    through the modal scan of :class:`fusevib.core.recursion.OutputPropagator`.
 
     Parameters
     ----------
@@ -199,6 +205,8 @@ def simulate_many(
         Sample time (s); required for a continuous model.
     hold : Hold
         Inter-sample input behaviour for a continuous model.
+    x0s : sequence of array_like, each shape (n_states,), optional
+        Initial state of each record; rest by default.
 
     Returns
     -------
@@ -211,10 +219,46 @@ def simulate_many(
     for k, u in enumerate(inputs):
         if u.shape[0] < 1:
             raise ValidationError(f"records[{k}]: expected at least one sample, got none")
-    _, Phi, G = _transition(model, dt, hold)
+    if x0s is not None and len(x0s) != len(inputs):
+        raise ValidationError(
+            f"x0s: expected one initial state per record ({len(inputs)}), got {len(x0s)}"
+        )
+    starts = [
+        np.zeros(model.n_states)
+        if x0s is None
+        else as_vector(x0s[k], f"x0s[{k}]", length=model.n_states)
+        for k in range(len(inputs))
+    ]
+    step, Phi, G = _transition(model, dt, hold)
+    if model.n_states and block_structure(model.A) is not None:
+        kernel = (
+            ModalRecursion.from_discrete(model)
+            if model.is_discrete
+            else ModalRecursion.from_continuous(model, step, as_hold(hold) is Hold.FOH)
+        )
+        return _run_stacked(kernel, inputs, starts)
     propagator = OutputPropagator.prepare(Phi, G, model.C)
-    outputs = propagator.many([_pairs(u) for u in inputs])
+    outputs = propagator.many([_pairs(u) for u in inputs], starts)
     return [y + u @ model.D.T for y, u in zip(outputs, inputs, strict=True)]
+
+
+def _run_stacked(
+    kernel: ModalRecursion, inputs: list[FloatArray], starts: list[FloatArray]
+) -> list[FloatArray]:
+    """Run records of equal length together, a pass of records at a time (bounded copies)."""
+    out: list[FloatArray] = [np.empty(0)] * len(inputs)
+    by_length: dict[int, list[int]] = {}
+    for k, u in enumerate(inputs):
+        by_length.setdefault(u.shape[0], []).append(k)
+    for members in by_length.values():
+        for first in range(0, len(members), RECORDS_PER_PASS):
+            batch = members[first : first + RECORDS_PER_PASS]
+            stacked = kernel.run(
+                np.stack([inputs[k] for k in batch]), np.stack([starts[k] for k in batch])
+            )
+            for j, k in enumerate(batch):
+                out[k] = stacked[j]
+    return out
 
 
 def simulate(
