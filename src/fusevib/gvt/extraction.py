@@ -42,7 +42,7 @@ class ModalMethod(enum.Enum):
 
 
 #: Default highest model order: pLSCF polynomial order, or subspace number of states.
-DEFAULT_MAX_ORDER: dict[ModalMethod, int] = {ModalMethod.LSCF: 40, ModalMethod.SUBSPACE: 40}
+DEFAULT_MAX_ORDER: dict[ModalMethod, int] = {ModalMethod.LSCF: 40, ModalMethod.SUBSPACE: 50}
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,16 +185,12 @@ def extract_modes(
         method=method.value,
         n_modes=n_modes,
     )
-    index = diagram.selected_order
-    chosen = list(diagram.selected)
-    lam = diagram.poles[index][chosen]
-    # build_diagram sorted each order's poles by |lambda|; map the choice back.
-    order_sort = np.argsort(np.abs(poles[index]))
-    participation = parts[index][:, order_sort][:, chosen]
+    lam = np.array([diagram.poles[i][k] for i, k in diagram.selected], dtype=complex)
+    participation = np.stack([parts[i][:, k] for i, k in diagram.selected], axis=1)
     if method is ModalMethod.LSCF:
         shapes = lsfd(f, H, lam, participation, residual_powers=powers).shapes
     else:
-        shapes = diagram.vectors[index][:, chosen]
+        shapes = np.stack([diagram.vectors[i][:, k] for i, k in diagram.selected], axis=1)
     modes = ModeSet(
         natural_frequencies_hz=np.abs(lam) / (2.0 * np.pi),
         damping_ratios=-lam.real / np.abs(lam),

@@ -7,12 +7,14 @@ and *stable in MAC* when their shape vectors' MAC is at least :data:`MAC_TOLERAN
 stable in all three continues the *chain* of that lower-order pole; otherwise its chain starts
 anew (length 1).
 
-**Automatic selection** (:func:`select_poles`). A pole is a mode candidate when its chain is at
-least :data:`MIN_CHAIN` orders long. With ``n_modes=None`` the selection order is the highest
-order with the largest number of candidates, and every candidate there is a mode. With
-``n_modes=N`` the selection order is the highest order with at least ``N`` candidates (or, if
-none has, with at least ``N`` poles stable in all three at that order), and the ``N`` poles
-with the longest chains there are the modes (ties go to the larger FRF-sum magnitude).
+**Automatic selection** (:func:`select_poles`). A pole whose chain is at least
+:data:`MIN_CHAIN` orders long is a *candidate*. The candidates of every order, sorted by
+natural frequency, are grouped where neighbours differ by at most :data:`FREQUENCY_TOLERANCE`
+(relative); each group is one mode, represented by its pole with the longest chain (ties: the
+highest order). With ``n_modes=None`` every group is a mode. With ``n_modes=N`` the ``N``
+groups with the most candidates are the modes (ties: the larger FRF-sum magnitude); if there
+are fewer than ``N`` groups the rule is repeated with every pole stable in all three flags as a
+candidate (chains of 2 or more), and if there are still fewer it is an error.
 """
 
 from __future__ import annotations
@@ -54,10 +56,8 @@ class StabilisationDiagram:
         The three flags of each pole against the next lower order (all False at the first).
     chain : tuple of ndarray of int
         Length of each pole's chain of consecutive all-stable orders, shape (n_poles_i,).
-    selected_order : int
-        Index into ``orders`` of the order the modes are taken from.
-    selected : tuple of int
-        Indices into ``poles[selected_order]`` of the selected modes, ascending frequency.
+    selected : tuple of (int, int)
+        The selected modes as ``(order index, pole index)``, ascending natural frequency.
     frequencies_hz : ndarray, shape (n_frequencies,)
         The fitted band's frequencies (Hz), for the plot.
     frf_sum : ndarray, shape (n_frequencies,)
@@ -73,8 +73,7 @@ class StabilisationDiagram:
     stable_damping: tuple[np.ndarray, ...]
     stable_mac: tuple[np.ndarray, ...]
     chain: tuple[np.ndarray, ...]
-    selected_order: int
-    selected: tuple[int, ...]
+    selected: tuple[tuple[int, int], ...]
     frequencies_hz: FloatArray
     frf_sum: FloatArray
     method: str
@@ -167,8 +166,6 @@ def build_diagram(
     sorted_poles, sorted_vectors = [], []
     previous: tuple[ComplexArray, ComplexArray, np.ndarray] | None = None
     for lam, vec in zip(poles, vectors, strict=True):
-        order = np.argsort(np.abs(lam))
-        lam, vec = lam[order], vec[:, order]
         if previous is None:
             n = lam.shape[0]
             sf, sd, sm = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool)
@@ -182,7 +179,7 @@ def build_diagram(
         flags_d.append(sd)
         flags_m.append(sm)
         chains.append(chain)
-    index, chosen = select_poles(
+    chosen = select_poles(
         sorted_poles, chains, flags_f, flags_d, flags_m, frequencies_hz, frf_sum, n_modes
     )
     return StabilisationDiagram(
@@ -193,12 +190,29 @@ def build_diagram(
         stable_damping=tuple(flags_d),
         stable_mac=tuple(flags_m),
         chain=tuple(chains),
-        selected_order=index,
         selected=chosen,
         frequencies_hz=np.asarray(frequencies_hz, dtype=float),
         frf_sum=np.asarray(frf_sum, dtype=float),
         method=method,
     )
+
+
+def _groups(
+    poles: list[ComplexArray], chains: list[np.ndarray], members: list[np.ndarray]
+) -> list[list[tuple[int, int]]]:
+    """Group the member poles of every order by natural frequency (module text)."""
+    items = [(i, int(k)) for i, ks in enumerate(members) for k in ks]
+    items.sort(key=lambda ik: float(np.abs(poles[ik[0]][ik[1]])))
+    groups: list[list[tuple[int, int]]] = []
+    last = -np.inf
+    for i, k in items:
+        fn = float(np.abs(poles[i][k])) / (2.0 * np.pi)
+        if groups and fn - last <= FREQUENCY_TOLERANCE * fn:
+            groups[-1].append((i, k))
+        else:
+            groups.append([(i, k)])
+        last = fn
+    return groups
 
 
 def select_poles(
@@ -210,46 +224,55 @@ def select_poles(
     frequencies_hz: FloatArray,
     frf_sum: FloatArray,
     n_modes: int | None,
-) -> tuple[int, tuple[int, ...]]:
-    """Choose the selection order and the modes at it (rules in the module text).
+) -> tuple[tuple[int, int], ...]:
+    """Choose the modes from the diagram (rules in the module text).
+
+    Parameters
+    ----------
+    poles : list of ndarray of complex
+        Physical poles (rad/s) of each order.
+    chains : list of ndarray of int
+        Chain length of each pole.
+    flags_f, flags_d, flags_m : list of ndarray of bool
+        Stability in frequency, damping and MAC of each pole.
+    frequencies_hz, frf_sum : ndarray, shape (n_frequencies,)
+        Frequencies (Hz) and ``sum |H|`` of the band (ties between groups).
+    n_modes : int or None
+        Number of modes wanted, or ``None`` for every group.
 
     Returns
     -------
-    tuple
-        Index of the selection order, and the indices of the selected poles there (ascending
-        frequency).
+    tuple of (int, int)
+        ``(order index, pole index)`` of each selected mode, ascending natural frequency.
     """
     candidates = [np.flatnonzero(c >= MIN_CHAIN) for c in chains]
-    stable = [np.flatnonzero(a & b & c) for a, b, c in zip(flags_f, flags_d, flags_m, strict=True)]
-    counts = [len(c) for c in candidates]
+    groups = _groups(poles, chains, candidates)
     if n_modes is None:
-        best = max(counts, default=0)
-        if best == 0:
+        if not groups:
             raise ModelError(
                 f"frf: no pole is stable over {MIN_CHAIN} consecutive model orders; raise "
                 "max_order or narrow the band"
             )
-        index = max(i for i, c in enumerate(counts) if c == best)
-        return index, tuple(int(k) for k in candidates[index])
-    pool = [i for i, c in enumerate(counts) if c >= n_modes]
-    use = candidates
-    if not pool:
-        pool = [i for i, s in enumerate(stable) if len(s) >= n_modes]
-        use = stable
-    if not pool:
-        most = max((len(s) for s in stable), default=0)
-        raise ModelError(
-            f"n_modes: asked for {n_modes} modes, but the stabilisation diagram has at most "
-            f"{most} stable physical poles at one order in {frequencies_hz[0]:g}-"
-            f"{frequencies_hz[-1]:g} Hz"
-        )
-    index = max(pool)
-    members = use[index]
-    fn = np.abs(poles[index][members]) / (2.0 * np.pi)
-    height = np.interp(fn, frequencies_hz, frf_sum)
-    rank = sorted(range(len(members)), key=lambda k: (-chains[index][members[k]], -height[k]))
-    chosen = sorted(int(members[k]) for k in rank[:n_modes])
-    return index, tuple(chosen)
+    else:
+        if len(groups) < n_modes:
+            stable = [np.flatnonzero(c >= 2) for c in chains]
+            groups = _groups(poles, chains, stable)
+        if len(groups) < n_modes:
+            raise ModelError(
+                f"n_modes: asked for {n_modes} modes, but the stabilisation diagram has only "
+                f"{len(groups)} stable physical poles in {frequencies_hz[0]:g}-"
+                f"{frequencies_hz[-1]:g} Hz"
+            )
+
+        def height(group: list[tuple[int, int]]) -> float:
+            i, k = group[0]
+            fn = float(np.abs(poles[i][k])) / (2.0 * np.pi)
+            return float(np.interp(fn, frequencies_hz, frf_sum))
+
+        groups = sorted(groups, key=lambda g: (-len(g), -height(g)))[:n_modes]
+    chosen = [max(g, key=lambda ik: (int(chains[ik[0]][ik[1]]), ik[0])) for g in groups]
+    chosen.sort(key=lambda ik: float(np.abs(poles[ik[0]][ik[1]])))
+    return tuple(chosen)
 
 
 def plot_stabilisation(diagram: StabilisationDiagram) -> Figure:
@@ -296,10 +319,9 @@ def plot_stabilisation(diagram: StabilisationDiagram) -> Figure:
     for name, marker, colour in styles:
         xs, ys = groups[name]
         ax.scatter(xs, ys, marker=marker, s=14, color=colour, label=name, linewidths=0.8)
-    chosen = diagram.natural_frequencies_hz(diagram.selected_order)[list(diagram.selected)]
     ax.scatter(
-        chosen,
-        [diagram.orders[diagram.selected_order]] * len(chosen),
+        [float(diagram.natural_frequencies_hz(i)[k]) for i, k in diagram.selected],
+        [diagram.orders[i] for i, _ in diagram.selected],
         marker="o",
         s=90,
         facecolors="none",
