@@ -495,7 +495,7 @@ def update_model(
     if before.n_pairs == 0:
         raise ValidationError(
             f"test: no test mode pairs with a model mode at MAC >= {min_mac:g} "
-            f"(largest MAC {before.mac_matrix.max():.3f}); check the geometry's axes and units"
+            f"(largest MAC {before.mac_matrix.max():.6f}); check the geometry's axes and units"
         )
     if before.n_pairs < len(names):
         raise ValidationError(
