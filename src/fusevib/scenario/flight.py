@@ -36,11 +36,13 @@ What it leaves out, so far (see the notes of :func:`fusevib.loads.aero.strip_lif
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
 
+from fusevib.analysis.modal_recursion import RECORDS_PER_PASS, ModalRecursion
 from fusevib.analysis.transient import Hold, discretize, simulate
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.fuselage import FUSELAGE_DOFS, FUSELAGE_UNITS
@@ -375,6 +377,143 @@ class Flight:
                 "disturbance": _describe(disturbance),
             },
         )
+
+    # ------------------------------------------------------------ many flights
+    @cached_property
+    def _kernels(self) -> dict[float, ModalRecursion]:
+        return {}
+
+    def fly_many(
+        self,
+        disturbances: Sequence[Disturbance],
+        *,
+        duration_s: float | None = None,
+        dt: float | None = None,
+        seeds: Sequence[int],
+        noise_seeds: Sequence[int] | None = None,
+    ) -> list[FlightRecord]:
+        """Fly through each disturbance from rest: ``[fly(d, seed=s) ...]``, several at once.
+
+        Equal to :meth:`fly` for each disturbance (to rounding, 1e-12 of each channel's
+        peak), faster: records of equal length and sample time are simulated together by
+        :class:`fusevib.analysis.modal_recursion.ModalRecursion` (one exact ZOH
+        discretisation per sample time, kept), :data:`~fusevib.analysis.modal_recursion.RECORDS_PER_PASS`
+        at a time. The memory of all the records is checked before any is flown.
+
+        Parameters
+        ----------
+        disturbances : sequence of Turbulence, DiscreteGust or TimeSignals
+            One per flight; see :meth:`fly`.
+        duration_s, dt : float, optional
+            Record length and sample time (s) of the Turbulence and DiscreteGust flights.
+        seeds : sequence of int
+            One seed per flight (see :meth:`fly`).
+        noise_seeds : sequence of int, optional
+            One sensor-noise seed per flight instead.
+
+        Returns
+        -------
+        list of FlightRecord
+            In the order of ``disturbances``.
+        """
+        if isinstance(disturbances, Turbulence | DiscreteGust | TimeSignals) or not isinstance(
+            disturbances, Sequence
+        ):
+            raise ValidationError(
+                "disturbances: expected a sequence (list) of Turbulence, DiscreteGust or "
+                f"TimeSignals, got {type(disturbances).__name__}; fly one with Flight.fly"
+            )
+        count = len(disturbances)
+        for name, values in (("seeds", seeds), ("noise_seeds", noise_seeds)):
+            if values is not None and (isinstance(values, int) or len(values) != count):
+                given = "an int" if isinstance(values, int) else f"{len(values)}"
+                raise ValidationError(
+                    f"{name}: expected one per disturbance ({count}), got {given}"
+                )
+        for k in range(count):
+            as_count(seeds[k], f"seeds[{k}]")
+            if noise_seeds is not None:
+                as_count(noise_seeds[k], f"noise_seeds[{k}]")
+        lengths = [self._flight_samples(d, k, duration_s, dt) for k, d in enumerate(disturbances)]
+        kept = 2 * len(self._plant.load_names) + 3 * len(self.sensor_names) + 12
+        check_memory(
+            8.0 * kept * sum(lengths),
+            f"disturbances: {count} flights of {sum(lengths)} samples in all, {kept} channels each",
+            advice="fewer flights per call",
+        )
+        records: list[FlightRecord | None] = [None] * count
+        waiting: dict[tuple[float, int], list[tuple[int, TimeSignals, TimeSignals | None]]] = {}
+        for k, disturbance in enumerate(disturbances):
+            loads, gust = self.loads(disturbance, duration_s=duration_s, dt=dt, seed=seeds[k])
+            group = waiting.setdefault((loads.dt, loads.n_samples), [])
+            group.append((k, loads, gust))
+            if len(group) == RECORDS_PER_PASS:
+                self._fly_group(group, disturbances, seeds, noise_seeds, records)
+                group.clear()
+        for group in waiting.values():
+            if group:
+                self._fly_group(group, disturbances, seeds, noise_seeds, records)
+        return [record for record in records if record is not None]
+
+    def _flight_samples(
+        self, disturbance: object, k: int, duration_s: float | None, dt: float | None
+    ) -> int:
+        """Count the samples of flight ``k``; an error names ``disturbances[k]`` or ``duration_s, dt``."""
+        if isinstance(disturbance, Turbulence | DiscreteGust):
+            if duration_s is None or dt is None:
+                raise ValidationError(
+                    f"duration_s, dt: expected both (s) to fly through a "
+                    f"{type(disturbance).__name__} (disturbances[{k}]), got {duration_s!r} "
+                    f"and {dt!r}"
+                )
+            return _samples(duration_s, dt)
+        if isinstance(disturbance, TimeSignals):
+            return disturbance.n_samples
+        raise ValidationError(
+            f"disturbances[{k}]: expected a Turbulence, a DiscreteGust or TimeSignals, got "
+            f"{type(disturbance).__name__}"
+        )
+
+    def _fly_group(
+        self,
+        group: list[tuple[int, TimeSignals, TimeSignals | None]],
+        disturbances: Sequence[Disturbance],
+        seeds: Sequence[int],
+        noise_seeds: Sequence[int] | None,
+        records: list[FlightRecord | None],
+    ) -> None:
+        """Simulate flights of one length and sample time together; store their records."""
+        step = group[0][1].dt
+        if step not in self._kernels:
+            self._kernels[step] = ModalRecursion.from_continuous(self.system, step)
+        outputs = self._kernels[step].run(np.stack([loads.values for _, loads, _ in group]))
+        n_fuselage = len(FUSELAGE_DOFS)
+        volts = ("V",) * len(self.sensor_names)
+        for j, (k, loads, gust) in enumerate(group):
+            seed = int(seeds[k])
+            noise = _noise_seed(seed) if noise_seeds is None else int(noise_seeds[k])
+            voltages = outputs[j, :, n_fuselage:]
+            chain = replace(self.chain, seed=noise)
+            time = loads.time
+            records[k] = FlightRecord(
+                sensors=TimeSignals(time, chain.apply(voltages, step), self.sensor_names, volts),
+                fuselage=TimeSignals(
+                    time, outputs[j, :, :n_fuselage], FUSELAGE_DOFS, FUSELAGE_UNITS
+                ),
+                loads=loads,
+                open_circuit=TimeSignals(
+                    time, voltages, tuple(f"Voc_{name[2:]}" for name in self.sensor_names), volts
+                ),
+                disturbance=gust,
+                attributes={
+                    "airspeed_m_s": float(self.airspeed_m_s),
+                    "altitude_m": float(self.altitude_m),
+                    "seed": seed,
+                    "noise_seed": noise,
+                    "n_modes": int(self.n_modes),
+                    "disturbance": _describe(disturbances[k]),
+                },
+            )
 
 
 def _samples(duration_s: float, dt: float) -> int:
