@@ -19,6 +19,7 @@ import contextlib
 import logging
 import math
 import os
+import re
 import signal
 import time
 from collections import deque
@@ -28,9 +29,18 @@ from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from fusevib.campaign.cases import Case, groups
 from fusevib.campaign.spec import CampaignSpec, TaskKind
-from fusevib.campaign.store import STORE_NAME, done_mask, pending_cases, prepare_store, write_result
+from fusevib.campaign.store import (
+    STORE_NAME,
+    done_mask,
+    pending_cases,
+    prepare_store,
+    store_matches,
+    write_result,
+)
 from fusevib.campaign.task import CaseResult, FitResult, fit_task, fly_task, score_task
 from fusevib.core.exceptions import ValidationError
 
@@ -44,6 +54,10 @@ TASKS_PER_WORKER = 3
 #: BLAS and OpenMP threads in each worker process (one task per core already).
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 PREDICTORS_DIR = "predictors"
+#: A scheduler address: ``[protocol://]host:port`` (host a name, IPv4 or [IPv6]).
+_ADDRESS = re.compile(
+    r"(?:(?:tcp|tls|ws|wss|ucx)://)?(?:[A-Za-z0-9_.-]+|\[[0-9A-Fa-f:.]+\]):\d{1,5}"
+)
 
 Progress = Callable[[int, int], None]
 
@@ -137,7 +151,11 @@ def connect(workers: int | None = None, scheduler: str | None = None) -> Iterato
     Client, LocalCluster = dist.Client, dist.LocalCluster
     if scheduler is not None:
         if workers is not None:
-            raise ValidationError("workers: give workers or scheduler, not both")
+            raise ValidationError("workers: give `workers` or `scheduler`, not both")
+        if not isinstance(scheduler, str) or not _ADDRESS.fullmatch(scheduler):
+            raise ValidationError(
+                f"scheduler: expected an address like tcp://host:8786, got {scheduler!r}"
+            )
         try:
             client = Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
         except (OSError, TimeoutError, ValueError) as exc:
@@ -231,18 +249,24 @@ def run_campaign(
     start = time.perf_counter()
     target = Path(out_dir)
     _check_out_dir(target, force)
-    target.mkdir(exist_ok=True)
     store = target / STORE_NAME
-    prepare_store(store, spec, force=force)
-    done = done_mask(store)
+    matches = store_matches(store, spec)
+    if matches is False and not force:
+        prepare_store(store, spec, force=False)  # raises: a different spec
+    done = done_mask(store) if matches else np.zeros(spec.sweep.shape, dtype=bool)
     n_done_before = int(done.sum())
     report = progress or (lambda done_, total: None)
-    report(n_done_before, spec.n_cases)
     n_submitted, n_workers = 0, 0
     if n_done_before < spec.n_cases:
+        # Connected first: an unreachable scheduler leaves no new file behind.
         with connect(workers, scheduler) as client:
+            target.mkdir(exist_ok=True)
+            prepare_store(store, spec, force=force)
+            report(n_done_before, spec.n_cases)
             n_workers = len(client.nthreads())
             n_submitted = _execute(client, spec, target, done, n_workers, report)
+    else:
+        report(n_done_before, spec.n_cases)
     outputs = write_outputs(target)
     return CampaignResult(
         out_dir=target,

@@ -161,6 +161,31 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
     return ds
 
 
+def store_matches(path: str | os.PathLike[str], spec: CampaignSpec) -> bool | None:
+    """Tell whether the store at ``path`` holds ``spec``'s campaign.
+
+    Parameters
+    ----------
+    path : path-like
+        The ``.zarr`` directory.
+    spec : CampaignSpec
+        The campaign.
+
+    Returns
+    -------
+    bool or None
+        None when there is no store; False for another spec (or an unreadable store).
+    """
+    target = Path(path)
+    if not target.exists():
+        return None
+    try:
+        stored = open_results(target).attrs.get("spec")
+    except (OSError, ValueError, KeyError):
+        return False
+    return bool(stored == spec.to_json())
+
+
 def prepare_store(path: str | os.PathLike[str], spec: CampaignSpec, *, force: bool) -> bool:
     """Create the store, or check the one there against ``spec``.
 
@@ -179,17 +204,14 @@ def prepare_store(path: str | os.PathLike[str], spec: CampaignSpec, *, force: bo
         True when an existing store of the same spec is resumed.
     """
     target = Path(path)
-    if target.exists():
-        try:
-            stored = open_results(target).attrs.get("spec")
-        except (OSError, ValueError, KeyError) as exc:
-            stored = f"unreadable: {exc}"
-        if stored == spec.to_json():
-            return True
+    matches = store_matches(target, spec)
+    if matches:
+        return True
+    if matches is False:
         if not force:
             raise ValidationError(
                 f"out: {str(target)!r} holds a campaign of a different spec; choose another "
-                "directory, or use force to replace it"
+                "directory, or use `force` to replace it"
             )
         shutil.rmtree(target)
     create_store(target, spec)
