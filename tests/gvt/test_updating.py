@@ -122,6 +122,30 @@ def test_torsion_is_not_identifiable_from_vertical_sensors_on_the_elastic_axis()
     assert abs(result.value(EI) / parameter_values(truth, [EI])[0] - 1.0) < 0.02
 
 
+def test_solid_section_thickness_modulus_and_density_are_not_separately_identifiable() -> None:
+    # A beam wing's modes depend on E t^3 (EI, GJ) and rho t (mass per length) but hardly on
+    # t alone (EA and the t^2 part of the polar inertia): t (1 + e), E (1 - 3 e),
+    # rho (1 - e) leaves them unchanged, the direction (1, -3, -1) / sqrt(11) in ln p.
+    config = default_aircraft()
+    config = dataclasses.replace(config, wing=dataclasses.replace(config.wing, n_elements=6))
+    names = ["wing.section.thickness", "wing.section.material.E", "wing.section.material.rho"]
+    truth = perturbed(config, dict(zip(names, [0.9, 1.2, 1.1], strict=True)))
+    geometry, labels = wing_sensor_geometry(config)
+    test = simulated_test(truth, geometry, labels)
+    result = update_model(config, test, geometry, names)
+    assert test.n_modes == 13
+    assert result.singular_values[-1] < SINGULAR_VALUE_RTOL
+    null = result.singular_vectors[:, -1] * np.sign(result.singular_vectors[0, -1])
+    np.testing.assert_allclose(null, np.array([1.0, -3.0, -1.0]) / math.sqrt(11.0), atol=0.01)
+    assert not result.identifiable.any()
+    assert np.isnan(result.updated_values).all()
+    assert result.verdict.startswith(
+        "not identifiable: wing.section.thickness, wing.section.material.E, "
+        "wing.section.material.rho are not separately identifiable: changing them along +0.30"
+    )
+    assert result.identified() == {}
+
+
 def test_verdict_flags_a_correlated_pair() -> None:
     names = ("a", "b", "c")
     corr = np.array([[1.0, 0.995, 0.1], [0.995, 1.0, 0.2], [0.1, 0.2, 1.0]])

@@ -403,8 +403,11 @@ def _verdict(
                 f"changing them along {combo} leaves the residuals unchanged (relative "
                 f"singular value {s_rel[k]:.2e} < {SINGULAR_VALUE_RTOL:g})"
             )
+    flagged = ~ok  # a pair already in an unidentifiable direction is not repeated
     for i in range(len(names)):
         for j in range(i + 1, len(names)):
+            if flagged[i] and flagged[j]:
+                continue
             if np.isfinite(corr[i, j]) and abs(corr[i, j]) > MAX_CORRELATION:
                 ok[[i, j]] = False
                 reasons.append(
