@@ -334,9 +334,11 @@ def plot_stabilisation(diagram: StabilisationDiagram) -> Figure:
     ax.set_title(f"stabilisation diagram ({diagram.method})")
     right = ax.twinx()
     right.semilogy(
-        diagram.frequencies_hz, np.maximum(diagram.frf_sum, 1e-300), color="black", lw=0.8
+        diagram.frequencies_hz, np.maximum(diagram.frf_sum, 1e-300), color="0.35", lw=0.8
     )
     right.set_ylabel("sum |H|")
-    ax.legend(loc="upper left", fontsize="small")
+    ax.set_zorder(right.get_zorder() + 1)  # poles over the FRF curve
+    ax.patch.set_visible(False)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=5, fontsize="small")
     fig.tight_layout()
     return fig
