@@ -676,7 +676,7 @@ CASES += [
         USAGE,
         r"--out: expected a \.nc file name, got 'f\.csv'",
     ),
-    Case("hdf5-netcdf", "compare model.json hdf5.nc", USAGE, r"hdf5\.nc"),
+    Case("hdf5-netcdf", "compare model.json hdf5.nc", USAGE, r"hdf5\.nc: cannot read NetCDF-4"),
     Case("not-netcdf", "compare model.json notnc.nc", USAGE, r"notnc\.nc"),
     Case("truncated-netcdf", "compare model.json truncated.nc", USAGE, r"truncated\.nc"),
     Case("model-not-json", "compare notjson.json validation.csv", USAGE, r"notjson\.json"),

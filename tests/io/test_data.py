@@ -84,10 +84,40 @@ def test_netcdf3_and_mat(tmp_path, rng: np.random.Generator) -> None:  # type: i
     assert np.array_equal(signals.channel("z"), v[:, 1])
 
 
+def test_netcdf4_is_read_like_netcdf3(tmp_path, rng: np.random.Generator) -> None:  # type: ignore[no-untyped-def]
+    import xarray as xr
+
+    t, v = _table(rng)
+    path = tmp_path / "d4.nc"
+    ds = xr.Dataset(
+        {"F": ("time", v[:, 0], {"units": "N"}), "z": ("time", v[:, 1]), "gain": 2.5},
+        coords={"time": ("time", t, {"units": "s"})},
+    )
+    ds.to_netcdf(path, engine="h5netcdf")
+    assert path.read_bytes()[:4] == b"\x89HDF"
+    signals = read_signals(path)
+    assert signals.names == ("F", "z")  # the scalar 'gain' is not a channel
+    assert signals.units == ("N", "")
+    assert np.array_equal(signals.values, v)
+    assert signals.dt == pytest.approx(0.002, rel=1e-12)
+    matrix = tmp_path / "m4.nc"
+    xr.Dataset({"F": (("time", "leg"), v)}, coords={"time": t}).to_netcdf(matrix, engine="h5netcdf")
+    with pytest.raises(ValidationError, match=r"m4\.nc: variable 'F' has dimensions \(time, leg\)"):
+        read_signals(matrix)
+    gap = tmp_path / "gap4.nc"
+    filled = v[:, 0].copy()
+    filled[7] = -999.0
+    xr.Dataset({"F": ("time", filled)}, coords={"time": t}).to_netcdf(
+        gap, engine="h5netcdf", encoding={"F": {"_FillValue": -999.0}}
+    )
+    with pytest.raises(ValidationError, match=r"gap4\.nc: sample 8, column 'F' has a NaN"):
+        read_signals(gap)
+
+
 def test_unsupported_files(tmp_path) -> None:  # type: ignore[no-untyped-def]
     hdf = tmp_path / "d.nc"
-    hdf.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 32)
-    with pytest.raises(ValidationError, match=r"NetCDF-4 .*NETCDF3_64BIT"):
+    hdf.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 32)  # an HDF5 signature, then nothing
+    with pytest.raises(ValidationError, match=r"^d\.nc: cannot read NetCDF-4 \(HDF5\)"):
         read_signals(hdf)
     (tmp_path / "d.xlsx").write_text("x")
     with pytest.raises(

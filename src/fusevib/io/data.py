@@ -1,4 +1,4 @@
-"""Reading sampled signals from CSV, NetCDF-3 and MATLAB ``.mat`` files.
+"""Reading sampled signals from CSV, NetCDF (3 and 4) and MATLAB ``.mat`` files.
 
 Every format gives a :class:`~fusevib.core.signals.TimeSignals` with named channels:
 
@@ -6,9 +6,10 @@ Every format gives a :class:`~fusevib.core.signals.TimeSignals` with named chann
   row of numbers per sample. A ``time`` column (s) is required when ``require_time`` is set
   (identification data). Blank lines and ``#`` comments are skipped; messages give file line
   numbers (the header is line 1).
-- **NetCDF** (``.nc``, NetCDF-3 classic or 64-bit offset, read with ``scipy.io``): a ``time``
+- **NetCDF** (``.nc``): NetCDF-3 (classic or 64-bit offset) read with ``scipy.io``, NetCDF-4
+  (HDF5) read with xarray's ``h5netcdf`` engine (chosen by the file's first bytes). A ``time``
   variable and one 1-D variable per channel along the time dimension; a ``units`` attribute
-  becomes the channel's unit. NetCDF-4 (HDF5) files are rejected with a message saying so.
+  becomes the channel's unit.
 - **MATLAB** (``.mat`` up to v7, read with ``scipy.io``): a ``time`` vector and one vector per
   channel, all with the same number of samples. Scalars, text and structs are ignored; any
   other numeric variable is an error (a matrix is not read as several channels).
@@ -36,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from fusevib.core.exceptions import ValidationError
+from fusevib.core.exceptions import FusevibError, ValidationError
 from fusevib.core.memory import check_memory, memory_budget
 from fusevib.core.signals import TimeSignals
 from fusevib.core.validation import FloatArray
@@ -65,7 +66,7 @@ def read_signals(
     require_time: bool = True,
     require_uniform: bool = True,
 ) -> TimeSignals:
-    """Read signals from a CSV, NetCDF-3 or ``.mat`` file (by extension).
+    """Read signals from a CSV, NetCDF-3/NetCDF-4 or ``.mat`` file (by extension).
 
     Parameters
     ----------
@@ -199,23 +200,26 @@ def _read_netcdf(source: Path) -> tuple[FloatArray, list[str], list[str]]:
     check_file_size(source, bytes_per_file_byte=BINARY_MEMORY_PER_BYTE, what="NetCDF")
     with source.open("rb") as handle:
         magic = handle.read(4)
+    found: dict[str, tuple[tuple[str, ...], Any, object]]
     if magic.startswith(b"\x89HDF"):
-        raise ValidationError(
-            f"{source.name} is NetCDF-4 (HDF5); fusevib reads NetCDF-3 files. Save it "
-            "with format='NETCDF3_64BIT' (xarray: ds.to_netcdf(path, format='NETCDF3_64BIT'))"
-        )
-    if not magic.startswith(b"CDF"):
+        found = _read_netcdf4_variables(source)
+    elif not magic.startswith(b"CDF"):
         raise ValidationError(f"{source.name} is not a NetCDF file")
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")
-            with scipy.io.netcdf_file(source, "r", mmap=False) as nc:
-                found = {
-                    key: (tuple(var.dimensions), np.asarray(var.data), getattr(var, "units", b""))
-                    for key, var in nc.variables.items()
-                }
-    except _READ_ERRORS as exc:
-        raise ValidationError(f"{source.name}: cannot read NetCDF: {exc}") from None
+    else:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                with scipy.io.netcdf_file(source, "r", mmap=False) as nc:
+                    found = {
+                        key: (
+                            tuple(var.dimensions),
+                            np.asarray(var.data),
+                            getattr(var, "units", b""),
+                        )
+                        for key, var in nc.variables.items()
+                    }
+        except _READ_ERRORS as exc:
+            raise ValidationError(f"{source.name}: cannot read NetCDF: {exc}") from None
     numeric = {k: v for k, v in found.items() if v[1].dtype.kind in "iuf"}
     if TIME in numeric:
         dims, data, _ = numeric[TIME]
@@ -239,6 +243,41 @@ def _read_netcdf(source: Path) -> tuple[FloatArray, list[str], list[str]]:
             )
         variables[key] = (np.array(data, dtype=float), _decode(units))
     return _columns_from_variables(variables, source)
+
+
+def _read_netcdf4_variables(source: Path) -> dict[str, tuple[tuple[str, ...], Any, object]]:
+    """Variables of a NetCDF-4 (HDF5) file through xarray's h5netcdf engine, as scipy's reader.
+
+    Times are not decoded; a ``_FillValue`` becomes NaN (and then an error naming the sample)
+    and ``scale_factor``/``add_offset`` are applied. The unpacked size of every variable is
+    checked against the memory budget before any is read (HDF5 data may be compressed).
+    """
+    import xarray as xr
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with xr.open_dataset(
+                source, engine="h5netcdf", decode_times=False, decode_timedelta=False
+            ) as ds:
+                unpacked = sum(int(v.size) * v.dtype.itemsize for v in ds.variables.values())
+                check_memory(
+                    unpacked * BINARY_MEMORY_PER_BYTE,
+                    f"{source.name}: {size_text(unpacked)} of NetCDF-4 data (unpacked)",
+                    advice="a smaller file",
+                )
+                return {
+                    str(key): (
+                        tuple(str(d) for d in var.dims),
+                        np.asarray(var.values),
+                        var.attrs.get("units", ""),
+                    )
+                    for key, var in ds.variables.items()
+                }
+    except FusevibError:
+        raise
+    except Exception as exc:  # h5py and h5netcdf raise many kinds on a damaged file
+        raise ValidationError(f"{source.name}: cannot read NetCDF-4 (HDF5): {exc}") from None
 
 
 def load_mat(source: Path, *, squeeze_me: bool) -> dict[str, Any]:
