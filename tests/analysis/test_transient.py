@@ -123,3 +123,31 @@ def test_a_hold_given_by_name_is_that_hold() -> None:
     assert np.array_equal(discretize(model, 0.1, "foh").B, discretize(model, 0.1, Hold.FOH).B)
     with pytest.raises(ValidationError, match="hold: expected one of 'zoh', 'foh', got 'linear'"):
         simulate(model, u, dt=0.1, hold="linear")
+
+
+def test_simulate_many_of_a_modal_model_is_each_record_to_1e_12() -> None:
+    """A modal model runs on the stacked-records kernel: each record, from its own initial
+    state, equals its own simulation and scipy's dlsim (independent) to 1e-12 of the peak;
+    so does a discrete block-diagonal model, run as it is."""
+    rng = np.random.default_rng(21)
+    model = _modes_and_a_free_body(rng, [4.0, 4.0, 60.0], 0.02, feedthrough=True)
+    records = [rng.standard_normal((length, 2)) for length in (700, 700, 1, 300)]
+    x0s = [rng.standard_normal(model.n_states) for _ in records]
+    discrete = discretize(model, 0.01, Hold.ZOH)
+    for system, dt in ((model, 0.01), (discrete, None)):
+        together = simulate_many(system, records, dt=dt, x0s=x0s)
+        for u, x0, y in zip(records, x0s, together, strict=True):
+            assert y.shape == (u.shape[0], 2)
+            alone = simulate(system, u, dt=dt, x0=x0).outputs.values
+            A, B, C, D, _ = scipy.signal.cont2discrete(
+                (model.A, model.B, model.C, model.D), 0.01, method="zoh"
+            )
+            if u.shape[0] > 1:
+                _, reference, _ = scipy.signal.dlsim((A, B, C, D, 0.01), u, x0=x0)
+            else:
+                reference = C @ x0 + D @ u[0]
+            scale = np.abs(reference).max(axis=0)
+            assert np.all(np.abs(y - alone).max(axis=0) <= 1e-12 * scale)
+            assert np.all(np.abs(y - reference).max(axis=0) <= 1e-12 * scale)
+    with pytest.raises(ValidationError, match=r"x0s: expected one initial state per record \(4\)"):
+        simulate_many(model, records, dt=0.01, x0s=x0s[:2])

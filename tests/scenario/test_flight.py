@@ -250,3 +250,63 @@ def test_disturbances_name_their_own_fields() -> None:
         DiscreteGust(20.0, start_s=-1.0)
     with pytest.raises(ValidationError, match="direction: expected one of 'up', 'down'"):
         DiscreteGust(20.0, direction="sideways")
+
+
+def test_fly_many_is_fly_for_each_disturbance(aircraft) -> None:
+    """Turbulence, a 1 - cos gust and given forces, of two lengths, with the default noisy
+    chain: each record equals its own ``fly`` to 1e-12 of the peak (the same noise: the same
+    seeds), in the order given, with the same attributes. The peak is the largest of the
+    channels of the same unit: a channel that is zero by symmetry (the fuselage's x under a
+    symmetric gust) holds only rounding."""
+    flight = Flight(aircraft, n_modes=12)
+    time = DT_S * np.arange(150)
+    forces = TimeSignals(time, np.sin(time)[:, None], (f"F_R{N_ELEMENTS}",))
+    disturbances = [Turbulence(), DiscreteGust(gradient_length_m=10.0), forces, Turbulence()]
+    seeds = [3, 4, 5, 6]
+    many = flight.fly_many(disturbances, duration_s=1.0, dt=DT_S, seeds=seeds)
+    assert len(many) == len(disturbances)
+    for record, disturbance, seed in zip(many, disturbances, seeds, strict=True):
+        if isinstance(disturbance, TimeSignals):
+            alone = flight.fly(disturbance, seed=seed)
+        else:
+            alone = flight.fly(disturbance, duration_s=1.0, dt=DT_S, seed=seed)
+        assert record.attributes == alone.attributes
+        assert np.array_equal(record.loads.values, alone.loads.values)
+        for part in ("sensors", "fuselage", "open_circuit"):
+            ours, reference = getattr(record, part), getattr(alone, part)
+            assert ours.names == reference.names
+            assert ours.values.shape == (reference.n_samples, reference.n_channels)
+            peak = np.abs(reference.values).max(axis=0)
+            units = np.array(reference.units)
+            scale = np.array([peak[units == unit].max() for unit in units])
+            assert np.all(np.abs(ours.values - reference.values).max(axis=0) <= 1e-12 * scale)
+    other = flight.fly_many([Turbulence()], duration_s=1.0, dt=DT_S, seeds=[3], noise_seeds=[9])
+    assert np.array_equal(other[0].attributes["noise_seed"], 9)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda f: f.fly_many(Turbulence(), duration_s=1.0, dt=DT_S, seeds=[1]), "a sequence"),
+        (
+            lambda f: f.fly_many([Turbulence()] * 2, duration_s=1.0, dt=DT_S, seeds=[1]),
+            r"seeds: expected one per disturbance \(2\), got 1",
+        ),
+        (
+            lambda f: f.fly_many([Turbulence()], duration_s=1.0, dt=DT_S, seeds=[1], noise_seeds=4),
+            "noise_seeds: expected one per disturbance \\(1\\), got an int",
+        ),
+        (
+            lambda f: f.fly_many([Turbulence(), "gust"], duration_s=1.0, dt=DT_S, seeds=[1, 2]),
+            r"disturbances\[1\]: expected a Turbulence",
+        ),
+        (
+            lambda f: f.fly_many([Turbulence()], seeds=[1]),
+            r"duration_s, dt: expected both .*disturbances\[0\]",
+        ),
+        (lambda f: f.fly_many([Turbulence()], duration_s=1.0, dt=DT_S, seeds=[-1]), r"seeds\[0\]"),
+    ],
+)
+def test_fly_many_names_mismatched_disturbances(ideal: Flight, call, message: str) -> None:
+    with pytest.raises(ValidationError, match=message):
+        call(ideal)

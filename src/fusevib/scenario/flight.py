@@ -405,7 +405,8 @@ class Flight:
         disturbances : sequence of Turbulence, DiscreteGust or TimeSignals
             One per flight; see :meth:`fly`.
         duration_s, dt : float, optional
-            Record length and sample time (s) of the Turbulence and DiscreteGust flights.
+            Record length and sample time (s) of the Turbulence and DiscreteGust flights
+            (TimeSignals bring their own).
         seeds : sequence of int
             One seed per flight (see :meth:`fly`).
         noise_seeds : sequence of int, optional
@@ -444,7 +445,13 @@ class Flight:
         records: list[FlightRecord | None] = [None] * count
         waiting: dict[tuple[float, int], list[tuple[int, TimeSignals, TimeSignals | None]]] = {}
         for k, disturbance in enumerate(disturbances):
-            loads, gust = self.loads(disturbance, duration_s=duration_s, dt=dt, seed=seeds[k])
+            given = isinstance(disturbance, TimeSignals)  # it brings its own time
+            loads, gust = self.loads(
+                disturbance,
+                duration_s=None if given else duration_s,
+                dt=None if given else dt,
+                seed=seeds[k],
+            )
             group = waiting.setdefault((loads.dt, loads.n_samples), [])
             group.append((k, loads, gust))
             if len(group) == RECORDS_PER_PASS:
