@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.gvt.fe_modes import SensorGeometry, fe_modes, wing_sensor_geometry
+from fusevib.gvt.fe_modes import SensorGeometry, simulate_gvt, wing_sensor_geometry
 from fusevib.gvt.modeset import ModeSet
 from fusevib.gvt.updating import (
     MAX_CORRELATION,
@@ -47,20 +47,8 @@ def simulated_test(
     seed: int = 0,
     n_modes: int = 16,
 ) -> ModeSet:
-    """The 'measured' modes of ``truth``: its elastic modes that move the sensors, with noise.
-
-    A mode that leaves every sensor still (to 1e-6 of the liveliest mode's norm) is one a
-    test would not find, and is left out; so are rigid-body modes (below 0.5 Hz).
-    """
-    modes = fe_modes(truth, geometry, labels, n_modes=n_modes)
-    norm = np.linalg.norm(modes.mode_shapes, axis=0)
-    seen = (modes.natural_frequencies_hz > 0.5) & (norm > 1e-6 * norm.max())
-    rng = np.random.default_rng(seed)
-    freq = modes.natural_frequencies_hz[seen] * (1.0 + NOISE * rng.standard_normal(seen.sum()))
-    shapes = modes.mode_shapes[:, seen].real
-    shapes = shapes + NOISE * np.abs(shapes).max(axis=0) * rng.standard_normal(shapes.shape)
-    order = np.argsort(freq)
-    return ModeSet(freq[order], modes.damping_ratios[seen][order], shapes[:, order], tuple(labels))
+    """The 'measured' modes of ``truth``, with :data:`NOISE` (see :func:`simulate_gvt`)."""
+    return simulate_gvt(truth, geometry, labels, noise=NOISE, seed=seed, n_modes=n_modes)
 
 
 def perturbed(config: AircraftConfig, factors: Mapping[str, float]) -> AircraftConfig:

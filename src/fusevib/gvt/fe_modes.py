@@ -20,8 +20,9 @@ In both cases the point follows its FE node as a rigid body, ``u = u_n + theta_n
 leading edge of a beam wing (``r = (c/2, 0, 0)``) reads ``u_z - (c/2) theta_y`` and so sees
 torsion, one on the elastic axis does not.
 
-:func:`wing_sensor_geometry` writes such a layout with a fixed numbering (see there), and
-:func:`fe_modes` gives the FE model's modes at its DOFs as a :class:`~fusevib.gvt.ModeSet`.
+:func:`wing_sensor_geometry` writes such a layout with a fixed numbering (see there),
+:func:`fe_modes` gives the FE model's modes at its DOFs as a :class:`~fusevib.gvt.ModeSet`,
+and :func:`simulate_gvt` the modes a test of the model would find, with seeded noise.
 """
 
 from __future__ import annotations
@@ -277,3 +278,64 @@ def fe_modes(
 def geometry_from_arrays(node_ids: ArrayInput, coordinates_m: ArrayInput) -> SensorGeometry:
     """Build a :class:`SensorGeometry` from a UFF reader's node numbers and coordinates (m)."""
     return SensorGeometry(np.asarray(node_ids, dtype=np.int64), np.asarray(coordinates_m))
+
+
+def simulate_gvt(
+    config: AircraftConfig,
+    geometry: SensorGeometry,
+    dof_labels: Sequence[str],
+    *,
+    noise: float = 0.01,
+    seed: int = 0,
+    n_modes: int = 16,
+    min_frequency_hz: float = 0.5,
+) -> ModeSet:
+    """Simulate the modes a ground vibration test of ``config`` finds: FE modes with noise.
+
+    Of the lowest ``n_modes`` FE modes, those above ``min_frequency_hz`` (no rigid-body modes)
+    that move the sensors (shape norm at ``dof_labels`` above 1e-6 of the largest; a torsion
+    mode seen only on the elastic axis does not) are kept. Each natural frequency is
+    multiplied by ``1 + noise n`` and each shape component gets ``noise max|phi_r| n`` added,
+    ``n`` independent standard normal numbers (``numpy.random.default_rng(seed)``): ``noise``
+    is one standard deviation, relative. Shapes stay real; damping is the model's.
+
+    Parameters
+    ----------
+    config : AircraftConfig
+        The aircraft tested.
+    geometry : SensorGeometry
+        The test nodes.
+    dof_labels : sequence of str
+        The measured DOFs.
+    noise : float, default 0.01
+        Relative noise (one standard deviation) on frequencies and shapes.
+    seed : int, default 0
+        Seed of the noise.
+    n_modes : int, default 16
+        FE modes computed (rigid-body ones included).
+    min_frequency_hz : float, default 0.5
+        Modes below it are left out (Hz).
+
+    Returns
+    -------
+    ModeSet
+        The 'measured' modes, ascending frequency, shapes at ``dof_labels``.
+    """
+    if isinstance(noise, bool) or not isinstance(noise, int | float) or not noise >= 0.0:
+        raise ValidationError(f"noise: expected a non-negative number, got {noise!r}")
+    modes = fe_modes(config, geometry, dof_labels, n_modes=n_modes)
+    norm = np.linalg.norm(modes.mode_shapes, axis=0)
+    seen = (modes.natural_frequencies_hz > min_frequency_hz) & (norm > 1e-6 * norm.max())
+    if not seen.any():
+        raise ValidationError(
+            f"dof_labels: none of the lowest {n_modes} modes above {min_frequency_hz:g} Hz moves "
+            "the sensors"
+        )
+    rng = np.random.default_rng(seed)
+    freq = modes.natural_frequencies_hz[seen] * (1.0 + noise * rng.standard_normal(seen.sum()))
+    shapes = modes.mode_shapes[:, seen].real
+    shapes = shapes + noise * np.abs(shapes).max(axis=0) * rng.standard_normal(shapes.shape)
+    order = np.argsort(freq)
+    return ModeSet(
+        freq[order], modes.damping_ratios[seen][order], shapes[:, order], modes.dof_labels
+    )

@@ -530,9 +530,9 @@ def update_model(
         method="trf",
         diff_step=[step] * len(names),
         x_scale=1.0,
-        xtol=1e-10,
-        ftol=1e-10,
-        gtol=1e-10,
+        xtol=1e-8,
+        ftol=1e-8,
+        gtol=1e-8,
     )
     x = solution.x
     jacobian = np.column_stack(
