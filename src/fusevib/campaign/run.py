@@ -181,7 +181,8 @@ def connect(workers: int | None = None, scheduler: str | None = None) -> Iterato
         n_workers=count,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
+        dashboard_address=":0",  # no fixed port 8787 to collide on
+        scheduler_kwargs={"dashboard": False},
         silence_logs=logging.ERROR,
         env=WORKER_ENV,
     )
@@ -223,6 +224,7 @@ def run_campaign(
     scheduler: str | None = None,
     force: bool = False,
     progress: Progress | None = None,
+    figures: bool = True,
 ) -> CampaignResult:
     """Run (or resume) a campaign and write its dataset, summary table and figures.
 
@@ -241,6 +243,8 @@ def run_campaign(
         directory that holds none.
     progress : callable, optional
         Called as ``progress(cases_done, n_cases)`` when the run starts and after every case.
+    figures : bool, default True
+        Also draw the figures into ``out_dir/figures`` (the summary table is always written).
 
     Returns
     -------
@@ -267,7 +271,7 @@ def run_campaign(
             n_submitted = _execute(client, spec, target, done, n_workers, report)
     else:
         report(n_done_before, spec.n_cases)
-    outputs = write_outputs(target)
+    outputs = write_outputs(target, figures=figures)
     return CampaignResult(
         out_dir=target,
         store=store,
@@ -372,13 +376,15 @@ def _execute(
     return submitted
 
 
-def write_outputs(out_dir: str | os.PathLike[str]) -> tuple[Path, ...]:
+def write_outputs(out_dir: str | os.PathLike[str], *, figures: bool = True) -> tuple[Path, ...]:
     """Write the summary table and the figures of the campaign in ``out_dir``.
 
     Parameters
     ----------
     out_dir : path-like
         The campaign directory (with its ``campaign.zarr``).
+    figures : bool, default True
+        Draw the figures too.
 
     Returns
     -------
@@ -391,7 +397,8 @@ def write_outputs(out_dir: str | os.PathLike[str]) -> tuple[Path, ...]:
 
     target = Path(out_dir)
     ds = open_results(target / STORE_NAME)
-    return (*write_summary(ds, target), *write_figures(ds, target))
+    tables = write_summary(ds, target)
+    return (*tables, *write_figures(ds, target)) if figures else tables
 
 
 def estimated_tasks(spec: CampaignSpec) -> int:
