@@ -62,6 +62,10 @@ def test_beam_json_lists_the_modes_and_writes_them(
     # Data set 55 keeps 6 significant digits.
     np.testing.assert_allclose(written.natural_frequencies_hz, fn, rtol=1e-5)
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # The modes file holds no FRFs: as input it is a user error.
+    code, _, stderr = run(["modes", str(out)], capsys)
+    assert code == 2
+    assert "FILE: modes.uff: no FRF records" in stderr
 
 
 def test_netcdf_input_and_the_subspace_route(

@@ -140,9 +140,10 @@ def test_infer_quantity_from_units():
         ({"n_modes": 0}, ValidationError, "n_modes: expected a positive integer"),
         ({"max_order": 2}, ValidationError, "max_order: expected an integer >= 4"),
         ({"method": "lscf"}, ValidationError, "method: expected a ModalMethod"),
+        ({"fmax_hz": 6.0}, ValidationError, "max_order: order 24 needs at least 19 frequencies"),
         ({"n_modes": 9, "max_order": 12}, ModelError, "n_modes: asked for 9 modes"),
     ],
 )
 def test_bad_arguments(kwargs, error, match):
     with pytest.raises(error, match=match):
-        extract_modes(synthetic(), **kwargs)
+        extract_modes(synthetic(), **{"max_order": ORDER, **kwargs})

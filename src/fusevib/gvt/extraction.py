@@ -215,6 +215,12 @@ def _lscf_orders(
     hi: float,
     powers: tuple[int, int],
 ) -> tuple[tuple[int, ...], list[ComplexArray], list[ComplexArray], list[ComplexArray]]:
+    n_f, n_o, m = H.shape
+    need = math.ceil((top + 1) * (n_o + m) / (2 * n_o))
+    if n_f < need:
+        raise ValidationError(
+            f"max_order: order {top} needs at least {need} frequencies in the band, got {n_f}"
+        )
     orders = tuple(range(1, top + 1))
     poles, vectors, parts = [], [], []
     for result in lscf_poles(f, H, orders):
