@@ -1,29 +1,41 @@
-"""Simulation benchmark: the 40-mode FE aircraft, 20 s at 1 kHz, 100 load realisations.
+"""Simulation benchmark: the 40-mode flight model, 1,000 records of 20 s at 1 kHz.
 
-Part 1 simulates the same continuous modal state space (40 modes, 80 states, the ten wing
-point forces of the thesis's Ch. 3 -> the six fuselage DOF) under 100 seeded random force
-records, each 20 s at 1 kHz, with
+Part 1 simulates the plant :class:`fusevib.scenario.Flight` flies (the default aircraft: 40
+modes, 80 states; nodal lift at the 60 wing nodes in; the fuselage's 6 DOF and the 60 patch
+voltages out) from rest under 1,000 seeded random load records, each 20 s at 1 kHz (20,001
+samples), with the loads held over each sample (ZOH, as ``Flight.fly``):
 
-- fusevib: :func:`fusevib.analysis.transient.simulate` (exact first-order-hold discretisation,
-  then the blocked modal scan of :mod:`fusevib.core.recursion`, outputs only), one record at a
-  time, and :func:`~fusevib.analysis.transient.simulate_many`, the whole campaign in one call
-  (one discretisation and decomposition, records scanned together);
-- ``scipy.signal.lsim`` (its default linear interpolation of the input = first-order hold);
-- python-control's ``forced_response`` (also linear between samples);
+- fusevib's kernel, :class:`fusevib.analysis.modal_recursion.ModalRecursion` (what
+  ``simulate_many`` and ``Flight.fly_many`` run): in this process (BLAS on both cores), and
+  on a ``dask.distributed.LocalCluster`` of 1 and of 2 worker processes (one thread each)
+  splitting the records in chunks;
+- its flop count at this machine's GEMM rate, measured in the same run on the kernel's own
+  two product shapes: the time the kernel would take if it were nothing but its GEMMs at
+  that rate, for its whole flop count;
+- per-record peers on a subset of the records, their time scaled to 1,000 records:
+  fusevib ``simulate`` (today's per-record kernel), ``scipy.signal.lsim`` (``interp=False``:
+  ZOH) and python-control's ``forced_response`` (its input is linear between samples, so it
+  is compared with the kernel's first-order-hold run of the same records).
 
-in one run, checks that all three give the same response, and reports the times and ratios.
+The records: two independent white-noise channels (as a gust's ``w`` and ``p``) spread over
+the 60 nodes by two fixed random patterns (10 N rms per node), so that generating them costs
+little next to the simulation. Each chunk of records is generated from its own seed, outside
+the kernel's timer in this process and inside the workers' tasks (the cluster times include
+it; its time in this process is given in the notes). The outputs are reduced to each
+record's rms per channel (the cluster returns only those); all runs must agree.
 
 Part 2 times building the FE aircraft (pyfe3d elements + sparse assembly) and its 40-mode
 sparse eigen-solve against model size, next to a dense ``scipy.linalg.eigh`` of the same
 matrices (what a user without a sparse solver would run), up to the sizes it can handle.
 
-Run: ``python benchmarks/simulation.py [--quick]``.
+Run: ``python benchmarks/simulation.py [--quick] [--record]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import time
 import warnings
 
@@ -33,96 +45,212 @@ import scipy.linalg
 import scipy.signal
 
 from fusevib.analysis.modal import modal_analysis
-from fusevib.analysis.modal_reduction import modal_state_space
-from fusevib.analysis.transient import Hold, simulate, simulate_many
-from fusevib.core.fuselage import FUSELAGE_FE_LABELS
+from fusevib.analysis.modal_recursion import ModalRecursion
+from fusevib.analysis.transient import Hold, simulate
+from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.structural import dense
 from fusevib.io.aircraft_file import default_aircraft
-from fusevib.structure.fe.aircraft_model import build_aircraft, vertical_force_loads
+from fusevib.scenario import Flight
+from fusevib.structure.fe.aircraft_model import build_aircraft
 
 N_MODES, DURATION_S, DT_S = 40, 20.0, 1e-3
+N_SAMPLES = round(DURATION_S / DT_S) + 1
+#: Records per chunk (a task on the cluster): inputs and outputs of about 1 GB.
+CHUNK = 50
+SEED = 2026
 
 
-def aircraft_system(n_elements: int = 30) -> object:
-    base = default_aircraft()
-    config = dataclasses.replace(base, wing=dataclasses.replace(base.wing, n_elements=n_elements))
-    aircraft = build_aircraft(config)
-    nodes = [round(k * n_elements / 5) for k in range(1, 6)]
-    loads, names = vertical_force_loads(aircraft, nodes, 0.25 * config.wing.chord)
-    modes = modal_analysis(aircraft.structural, n_modes=N_MODES)
-    return modal_state_space(
-        aircraft.structural,
-        modes,
-        [],
-        list(FUSELAGE_FE_LABELS),
-        damping_ratio=config.damping_ratio,
-        load_vectors=loads,
-        input_names=names,
-    )
+def flight_system() -> StateSpaceModel:
+    """The continuous plant of the default flight: 60 nodal loads -> 6 fuselage DOF + 60 V."""
+    return Flight(default_aircraft(), n_modes=N_MODES).system
 
 
-def part_simulation(n_realisations: int) -> list[list[str]]:
-    system = aircraft_system()
-    t = np.arange(0.0, DURATION_S + DT_S / 2, DT_S)
-    rng = np.random.default_rng(2026)
-    forces = [10.0 * rng.standard_normal((t.size, system.n_inputs)) for _ in range(n_realisations)]
-    A, B, C, D = system.A, system.B, system.C, system.D
-    lti = scipy.signal.StateSpace(A, B, C, D)
-    plant = control.ss(A, B, C, D)
+def chunk_inputs(chunk: int, n_records: int, n_inputs: int) -> np.ndarray:
+    """Loads (N) of one chunk: two white channels through two fixed patterns, seeded."""
+    patterns = 10.0 / np.sqrt(2.0) * np.random.default_rng(SEED).standard_normal((2, n_inputs))
+    white = np.random.default_rng([SEED, chunk]).standard_normal((n_records, N_SAMPLES, 2))
+    inputs: np.ndarray = white @ patterns
+    return inputs
 
-    def run_fusevib(u: np.ndarray) -> np.ndarray:
-        return simulate(system, u, dt=DT_S, hold=Hold.FOH, states=False).outputs.values
 
-    def run_lsim(u: np.ndarray) -> np.ndarray:
-        return scipy.signal.lsim(lti, u, t[: u.shape[0]])[1]
+def rms(outputs: np.ndarray) -> np.ndarray:
+    """Rms of each record's channels, shape (n_records, n_outputs)."""
+    return np.sqrt(np.mean(outputs**2, axis=1))
 
-    def run_control(u: np.ndarray) -> np.ndarray:
-        return np.asarray(control.forced_response(plant, t[: u.shape[0]], u.T).outputs).T
 
-    print(
-        f"Part 1: {system.n_states} states ({N_MODES} modes), {system.n_inputs} forces -> "
-        f"{system.n_outputs} fuselage DOF, {t.size} samples ({DURATION_S:g} s at "
-        f"{1 / DT_S:g} Hz), {n_realisations} realisations"
-    )
-    results: dict[str, tuple[float, list[np.ndarray]]] = {}
-    # The campaign at once: one discretisation and decomposition, records scanned together.
-    simulate_many(system, [u[:100] for u in forces[:2]], dt=DT_S, hold=Hold.FOH)  # warm up
+def run_chunk(kernel: ModalRecursion, chunk: int, n_records: int) -> tuple[np.ndarray, float]:
+    """Generate and simulate one chunk: each record's rms and the kernel's own time (s)."""
+    u = chunk_inputs(chunk, n_records, kernel.n_inputs)
     start = time.perf_counter()
-    campaign = simulate_many(system, forces, dt=DT_S, hold=Hold.FOH)
-    campaign_seconds = time.perf_counter() - start
-    for name, run in (
-        ("fusevib simulate (FOH)", run_fusevib),
-        ("scipy.signal.lsim", run_lsim),
-        ("control.forced_response", run_control),
+    outputs = kernel.run(u)
+    return rms(outputs), time.perf_counter() - start
+
+
+def chunks(n_realisations: int) -> list[tuple[int, int]]:
+    """``(chunk index, records in it)`` covering ``n_realisations``."""
+    return [(k, min(CHUNK, n_realisations - k * CHUNK)) for k in range(-(-n_realisations // CHUNK))]
+
+
+def gemm_rate(kernel: ModalRecursion) -> float:
+    """Measured rate (flop/s) of the kernel's two GEMM shapes, best of 5 each, summed flops."""
+    rng = np.random.default_rng(0)
+    rows = 128 * 64  # a pass of records times a time block
+    a1 = rng.standard_normal((rows, kernel.n_inputs))
+    b1 = rng.standard_normal((kernel.n_inputs, kernel.forcing.shape[0]))
+    a2 = rng.standard_normal((rows, kernel.blocks.n_blocks))
+    b2 = rng.standard_normal((kernel.blocks.n_blocks, kernel.n_outputs))
+    best = []
+    for a, b in ((a1, b1), (a2, b2)):
+        a @ b
+        times = []
+        for _ in range(5):
+            start = time.perf_counter()
+            for _ in range(20):
+                a @ b
+            times.append((time.perf_counter() - start) / 20)
+        best.append(min(times))
+    flops = 2 * rows * (a1.shape[1] * b1.shape[1] + a2.shape[1] * b2.shape[1])
+    return flops / sum(best)
+
+
+def on_cluster(
+    kernel: ModalRecursion, n_realisations: int, n_workers: int
+) -> tuple[float, np.ndarray, float]:
+    """Wall time (s) of the records on a LocalCluster of ``n_workers`` processes, their rms,
+    and the workers' summed kernel time (s)."""
+    from dask.distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
     ):
-        run(forces[0][:100])  # warm up imports and caches
+        shared = client.scatter(kernel, broadcast=True)
+        client.submit(run_chunk, shared, 10_000, 2).result()  # warm up every import
         start = time.perf_counter()
-        outputs = [run(u) for u in forces]
-        results[name] = (time.perf_counter() - start, outputs)
-    results["fusevib simulate_many (all records)"] = (campaign_seconds, campaign)
-    reference = results["fusevib simulate (FOH)"]
+        futures = [
+            client.submit(run_chunk, shared, k, n, pure=False) for k, n in chunks(n_realisations)
+        ]
+        results = client.gather(futures)
+        wall = time.perf_counter() - start
+    return wall, np.vstack([r for r, _ in results]), float(sum(t for _, t in results))
+
+
+def part_simulation(n_realisations: int, n_peer: int) -> tuple[list[list[str]], str]:
+    system = flight_system()
+    kernel = ModalRecursion.from_continuous(system, DT_S)
+    kernel_foh = ModalRecursion.from_continuous(system, DT_S, first_order=True)
+    flops = kernel.flops_per_sample() * n_realisations * N_SAMPLES
     print(
-        f"{'method':<26}{'total (s)':>11}{'per record (ms)':>17}{'x fusevib':>11}{'max diff':>11}"
+        f"Part 1: {system.n_states} states ({N_MODES} modes), {system.n_inputs} loads -> "
+        f"{system.n_outputs} outputs, {N_SAMPLES} samples ({DURATION_S:g} s at "
+        f"{1 / DT_S:g} Hz), {n_realisations} realisations, {kernel.flops_per_sample()} "
+        f"flops per record and sample"
     )
+    load_before = os.getloadavg()[0]
+    rate = gemm_rate(kernel)
+    limit = flops / rate
+    scale = n_realisations
+
+    # The kernel in this process, chunk by chunk (generation outside its timer).
+    kernel.run(chunk_inputs(10_000, 2, system.n_inputs)[:, :300])  # warm up
+    rms_here, seconds, generate = [], 0.0, 0.0
+    for k, n in chunks(n_realisations):
+        start = time.perf_counter()
+        u = chunk_inputs(k, n, system.n_inputs)
+        generate += time.perf_counter() - start
+        start = time.perf_counter()
+        y = kernel.run(u)
+        seconds += time.perf_counter() - start
+        rms_here.append(rms(y))
+    reference_rms = np.vstack(rms_here)
+
+    # The peers on the first records of chunk 0.
+    u0 = chunk_inputs(0, max(n_peer, 1), system.n_inputs)[:n_peer]
+    y_zoh, y_foh = kernel.run(u0), kernel_foh.run(u0)
+    t = DT_S * np.arange(N_SAMPLES)
+    lti = scipy.signal.StateSpace(system.A, system.B, system.C, system.D)
+    plant = control.ss(system.A, system.B, system.C, system.D)
+    peers = {
+        "fusevib simulate, one record at a time (ZOH)": (
+            lambda u: simulate(system, u, dt=DT_S, hold=Hold.ZOH, states=False).outputs.values,
+            y_zoh,
+        ),
+        "scipy.signal.lsim (interp=False: ZOH)": (
+            lambda u: scipy.signal.lsim(lti, u, t[: u.shape[0]], interp=False)[1],
+            y_zoh,
+        ),
+        "control.forced_response (linear input: FOH)": (
+            lambda u: np.asarray(control.forced_response(plant, t[: u.shape[0]], u.T).outputs).T,
+            y_foh,
+        ),
+    }
+    peer_rows = []
+    for name, (run, reference) in peers.items():
+        run(u0[0][:200])  # warm up imports and caches
+        start = time.perf_counter()
+        outputs = [run(u) for u in u0]
+        elapsed = (time.perf_counter() - start) * scale / n_peer
+        peak = np.abs(reference).max(axis=(0, 1))
+        diff = max(
+            float((np.abs(y - r).max(axis=0) / peak).max())
+            for y, r in zip(outputs, reference, strict=True)
+        )
+        peer_rows.append((name, n_peer, elapsed, diff))
+
+    cluster_rows = []
+    for workers in (1, 2):
+        wall, rms_cluster, inside = on_cluster(kernel, n_realisations, workers)
+        diff = float(np.max(np.abs(rms_cluster - reference_rms) / reference_rms.max(axis=0)))
+        cluster_rows.append(
+            (
+                f"fusevib kernel, LocalCluster of {workers} worker{'s' if workers > 1 else ''}",
+                n_realisations,
+                wall,
+                diff,
+                inside,
+            )
+        )
+
     table = []
-    for name, (elapsed, outputs) in results.items():
-        scale = max(float(np.max(np.abs(y))) for y in reference[1])
-        diff = max(float(np.max(np.abs(a - b))) for a, b in zip(outputs, reference[1], strict=True))
-        print(
-            f"{name:<26}{elapsed:>11.2f}{1e3 * elapsed / n_realisations:>17.1f}"
-            f"{elapsed / reference[0]:>11.1f}{diff / scale:>11.1e}"
-        )
+    header = f"{'method':<48}{'records':>8}{'time (s)':>10}{'ms/record':>11}{'x kernel':>10}{'max diff':>10}"
+    print(header)
+
+    def row(name: str, n: int, elapsed: float, diff: float | None) -> None:
+        per = 1e3 * elapsed / scale
+        text = "-" if diff is None else f"{diff:.1e}"
+        print(f"{name:<48}{n:>8}{elapsed:>10.2f}{per:>11.1f}{elapsed / seconds:>10.2f}{text:>10}")
         table.append(
-            [
-                name,
-                f"{elapsed:.2f}",
-                f"{1e3 * elapsed / n_realisations:.0f}",
-                f"{elapsed / reference[0]:.1f}",
-                f"{diff / scale:.1e}",
-            ]
+            [name, str(n), f"{elapsed:.2f}", f"{per:.1f}", f"{elapsed / seconds:.2f}", text]
         )
-    print("(max diff: largest difference from fusevib's response, relative to its peak)\n")
-    return table
+
+    row("fusevib kernel (ModalRecursion), this process", n_realisations, seconds, 0.0)
+    for name, n, wall, diff, _ in cluster_rows:
+        row(name, n, wall, diff)
+    for name, n, elapsed, diff in peer_rows:
+        row(name + f", scaled from {n}", n, elapsed, diff)
+    row(
+        f"flop count at the measured GEMM rate ({rate / 1e9:.1f} GFLOP/s)",
+        n_realisations,
+        limit,
+        None,
+    )
+    notes = (
+        f"{kernel.flops_per_sample()} flops per record and sample, {flops / 1e9:.0f} GFLOP in "
+        f"all; GEMM rate measured in the same run on the kernel's two product shapes "
+        f"({rate / 1e9:.1f} GFLOP/s, BLAS on {2} threads); generating the inputs took "
+        f"{generate:.2f} s in this process (outside the kernel's time, inside the cluster "
+        f"tasks: the workers' kernel time summed to "
+        + ", ".join(f"{inside:.1f} s ({name[-9:]})" for name, _, _, _, inside in cluster_rows)
+        + f"). Load average (1 min) {load_before:.1f} before the run and "
+        f"{os.getloadavg()[0]:.1f} after it (other jobs shared the 2 cores)"
+        + f". Peers timed on {n_peer} records and scaled to {n_realisations}. Max diff: "
+        "largest difference from the kernel (for the cluster: of the records' rms; for "
+        "forced_response: from the kernel's FOH run) relative to each output's peak."
+    )
+    print(notes + "\n")
+    return table, notes
 
 
 def part_scaling(sizes: list[int]) -> list[list[str]]:
@@ -160,21 +288,29 @@ def part_scaling(sizes: list[int]) -> list[list[str]]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="10 realisations, smaller models")
+    parser.add_argument("--quick", action="store_true", help="100 realisations, smaller models")
     parser.add_argument("--record", action="store_true", help="store the tables for the report")
     args = parser.parse_args()
     warnings.simplefilter("error", RuntimeWarning)
-    simulation = part_simulation(10 if args.quick else 100)
+    simulation, notes = part_simulation(100 if args.quick else 1000, 2 if args.quick else 5)
     scaling = part_scaling([10, 30, 100] if args.quick else [10, 30, 100, 300, 1000, 3000])
     if args.record:
         from _record import record
 
         record(
             "simulation",
-            f"Simulation: the {N_MODES}-mode FE aircraft, {DURATION_S:g} s at {1 / DT_S:g} Hz, "
-            "seeded random force records, on the same continuous state space",
-            ["method", "total (s)", "per record (ms)", "time / fusevib", "max diff / peak"],
+            f"Simulation: the {N_MODES}-mode flight model (60 loads -> 6 fuselage DOF + 60 patch "
+            f"voltages), {DURATION_S:g} s at {1 / DT_S:g} Hz, seeded random load records",
+            [
+                "method",
+                "records run",
+                "time (s)",
+                "per record (ms)",
+                "time / kernel",
+                "max diff / peak",
+            ],
             simulation,
+            notes,
         )
         record(
             "simulation_scaling",
