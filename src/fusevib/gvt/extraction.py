@@ -133,9 +133,11 @@ def extract_modes(
     fmin_hz, fmax_hz : float, optional
         The band to fit (Hz); default the whole FRF. Modes are sought inside it.
     n_modes : int, optional
-        Number of modes. ``None`` takes every pole whose chain of all-stable orders is at
-        least :data:`~fusevib.gvt.stabilisation.MIN_CHAIN` long, at the highest order with the
-        most such poles (:mod:`fusevib.gvt.stabilisation` states the rule).
+        Number of modes. ``None``: every group of poles stable in frequency, damping and MAC
+        over at least :data:`~fusevib.gvt.stabilisation.MIN_CHAIN` consecutive orders (poles
+        of all orders grouped by frequency, 1 % apart at most) is one mode, represented by its
+        longest-chained pole; ``N``: the ``N`` best-supported groups
+        (:mod:`fusevib.gvt.stabilisation` states the rule in full).
     max_order : int, optional
         Highest model order (:data:`DEFAULT_MAX_ORDER`).
     quantity : FrfQuantity, optional
