@@ -207,11 +207,18 @@ def test_write_parameters_keeps_every_other_line() -> None:
 def test_write_parameters_adds_keys_the_file_leaves_to_defaults() -> None:
     text = "# my aircraft\n[wing]\nn_elements = 6  # coarse\n"
     config = parse_aircraft(text)
-    values = {"wing.section.material.E": 2.5e9, "fuselage.mass": 12.0}
+    values = {
+        "wing.section.material.E": 2.5e9,
+        "fuselage.mass": 12.0,
+        "wing.section.thickness": 0.02,
+        "supports.top_face_stiffness": 3.0e4,
+        "supports.side_face_stiffness": 2.0e4,
+    }
     written = write_parameters(text, config, values)
     assert written.startswith(text)
+    assert written.count("[supports]") == written.count("[wing.section]") == 1
     reread = parse_aircraft(written)
-    assert list(parameter_values(reread, list(values))) == [2.5e9, 12.0]
+    assert list(parameter_values(reread, list(values))) == list(values.values())
     assert reread.wing.solid is not None
     assert config.wing.solid is not None
-    assert reread.wing.solid.thickness == config.wing.solid.thickness
+    assert reread.wing.solid.rho == config.wing.solid.rho

@@ -219,7 +219,7 @@ def write_parameters(
             keys.setdefault(
                 f"{table}.{assignment.group(1)}" if table else assignment.group(1), number
             )
-    appended: list[str] = []
+    appended: dict[str, list[str]] = {}  # new tables at the end of the file, by name
     inserts: dict[int, list[str]] = {}
     content = tomllib.loads(text)
     for name in names:
@@ -237,25 +237,24 @@ def write_parameters(
         elif table_name in headers:
             inserts.setdefault(headers[table_name], []).append(f"{key} = {new}\n")
         elif table_name.startswith("wing.section") and "section" not in content.get("wing", {}):
+            # The file takes the default section: write it whole, with the new values.
             solid = config.wing.solid
             assert solid is not None  # the default section is solid
-            current = {f"wing.section.{k}": v for k, v in (("thickness", solid.thickness),)}
-            current |= {f"wing.section.material.{k}": getattr(solid, k) for k in ("E", "nu", "rho")}
-            current |= {n: values[n] for n in names if n in current}
-            if not any(line.startswith("[wing.section]") for line in appended):
-                appended += [
-                    "\n[wing.section]\n",
-                    f"thickness = {_toml_float(current['wing.section.thickness'])}\n",
-                    "\n[wing.section.material]\n",
-                ] + [
-                    f"{k} = {_toml_float(current['wing.section.material.' + k])}\n"
-                    for k in ("E", "nu", "rho")
-                ]
+            section = {"thickness": solid.thickness} | {
+                f"material.{k}": getattr(solid, k) for k in ("E", "nu", "rho")
+            }
+            section |= {n.removeprefix("wing.section."): values[n] for n in names}
+            appended["wing.section"] = [f"thickness = {_toml_float(section['thickness'])}\n"]
+            appended["wing.section.material"] = [
+                f"{k} = {_toml_float(section['material.' + k])}\n" for k in ("E", "nu", "rho")
+            ]
         else:
-            appended += [f"\n[{table_name}]\n", f"{key} = {new}\n"]
+            appended.setdefault(table_name, []).append(f"{key} = {new}\n")
     for number in sorted(inserts, reverse=True):
         lines[number + 1 : number + 1] = inserts[number]
-    result = "".join(lines + appended)
+    for table_name, entries in appended.items():
+        lines += [f"\n[{table_name}]\n", *entries]
+    result = "".join(lines)
     try:
         written = parameter_values(parse_aircraft(result, source=source), names)
     except ValidationError as exc:
