@@ -11,6 +11,7 @@ import pytest
 from fusevib.analysis.frequency import FrequencyResponse
 from fusevib.cli import main
 from fusevib.gvt.fe_modes import wing_sensor_geometry
+from fusevib.gvt.modeset import ModeSet
 from fusevib.gvt.updating import parameter_values
 from fusevib.io.aircraft_file import default_aircraft, parse_aircraft
 from fusevib.io.uff import write_uff
@@ -158,9 +159,22 @@ def test_update_bad_input_is_one_line_and_exit_2(
     assert code == 2
     assert stderr.startswith("fusevib: error: TEST: ")
     assert stderr.count("\n") == 1
-    # A test with two modes (roll, 1st bending) for three parameters.
+    # Shapes like none of the model's: seeded random numbers at the sensors.
     start = parse_aircraft(aircraft_text())
     geometry, labels = wing_sensor_geometry(start)
+    shapes = np.random.default_rng(3).standard_normal((len(labels), 3))
+    noise = tmp_path / "noise.uff"
+    random_modes = ModeSet(np.array([2.0, 6.0, 9.0]), np.full(3, 0.02), shapes, labels)
+    write_uff(
+        noise,
+        modes=random_modes,
+        node_ids=geometry.node_ids,
+        node_coordinates_m=geometry.coordinates_m,
+    )
+    code, _, stderr = run([*base[:2], str(noise), *base[3:], EI], capsys)
+    assert code == 2
+    assert stderr.startswith("fusevib: error: TEST: no test mode pairs with a model mode at MAC")
+    # A test with two modes (roll, 1st bending) for three parameters.
     few = tmp_path / "few.uff"
     write_uff(
         few,
