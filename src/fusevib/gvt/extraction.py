@@ -269,7 +269,11 @@ def _subspace_orders(
         eigenvalues, V = np.linalg.eig(np.asarray(model.A, dtype=float))
         keep = physical(eigenvalues, lo, hi)
         shapes = np.asarray(model.C, dtype=float) @ V[:, keep]
-        part = np.linalg.solve(V, np.asarray(model.B, dtype=float))[keep].T
+        try:
+            modal_inputs = np.linalg.solve(V, np.asarray(model.B, dtype=float))
+        except np.linalg.LinAlgError:  # defective A: the pseudo-inverse's rows instead
+            modal_inputs = np.linalg.pinv(V) @ np.asarray(model.B, dtype=float)
+        part = modal_inputs[keep].T
         poles.append(eigenvalues[keep].astype(complex))
         vectors.append(shapes.astype(complex))
         parts.append(part.astype(complex))

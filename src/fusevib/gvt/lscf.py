@@ -165,7 +165,7 @@ def lscf_poles(
         companion[: (p - 1) * m, m:] = np.eye((p - 1) * m)
         companion[(p - 1) * m :, :] = -np.hstack([a.T for a in alpha])
         roots, vectors = scipy.linalg.eig(companion)
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):
             poles = -np.log(roots.astype(complex)) / step
         participation = vectors[:m, :]
         peak = participation[np.argmax(np.abs(participation), axis=0), np.arange(p * m)]
