@@ -166,7 +166,8 @@ def main() -> None:
     notes = (
         f"Measured beam (pyuff), {FMIN_HZ:g}-{FMAX_HZ:g} Hz, 1 Hz bins. {counts}. fusevib picks "
         "the modes itself from its stabilisation diagram; sdypy-EMA is given the peak-picked "
-        f"frequencies. sdypy-EMA LSCF up to order {SDYPY_ORDER}. Best of 3 runs, one thread."
+        f"frequencies. sdypy-EMA LSCF up to order {SDYPY_ORDER}. Best of 3 runs, one thread; "
+        f"1-minute load average {os.getloadavg()[0]:.1f} at the end of the run."
     )
     widths = [max(len(str(r[c])) for r in [header, *rows]) for c in range(len(header))]
     for row in [header, *rows]:
