@@ -15,8 +15,6 @@ from fusevib.cli import main
 
 BEAM = Path(__file__).resolve().parent / "data" / "gvt" / "beam_frf.uff"
 
-pytest.importorskip("pyuff")
-
 
 def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
     code = main(args)

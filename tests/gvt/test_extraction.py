@@ -101,7 +101,6 @@ def test_band_limits_the_modes():
 
 
 def peak_picked_beam() -> tuple[FrequencyResponse, np.ndarray]:
-    pytest.importorskip("pyuff")
     from fusevib.io.frf_file import read_frf
 
     frf = read_frf(BEAM)
