@@ -16,9 +16,12 @@ current model's modes, so a mode that changes order with another keeps its partn
 
 **Uncertainty.** At the solution, with ``J`` the Jacobian of the weighted residuals in ``x``,
 the covariance of ``x`` is ``(J^T J)^-1 s^2``: ``s^2 = 1`` when the stated ``frequency_std``
-and ``mac_std`` are the test's noise (``absolute_sigma=True``), otherwise the residual
-variance ``|r|^2 / (m - n)`` (as :func:`scipy.optimize.curve_fit` does). The 1-sigma relative
-uncertainty of ``p_k`` is ``sqrt(cov_kk)`` (``x`` is a log).
+and ``mac_std`` are the test's noise (``absolute_sigma=True``), otherwise the variance of the
+weighted frequency residuals, ``sum r_f^2 / (n_pairs - n)`` (as :func:`scipy.optimize.curve_fit`
+does with ``absolute_sigma=False``, over the frequency residuals only: ``1 - MAC`` is
+non-negative and near zero for well-paired modes, and counting those residuals would
+understate the noise). The 1-sigma relative uncertainty of ``p_k`` is ``sqrt(cov_kk)``
+(``x`` is a log).
 
 **Identifiability.** The singular values of ``J``, divided by the largest, say how well each
 parameter direction is determined. A direction whose relative singular value is below
@@ -452,7 +455,7 @@ def update_model(
         Standard deviation of ``1 - MAC`` (the weight of shapes).
     absolute_sigma : bool, default False
         True: the stds are the test's noise (covariance ``(J^T J)^-1``); False: scale it by
-        the residual variance at the solution.
+        the frequency residuals' variance at the solution.
     bound_factor : float, default 3.0
         Each parameter stays within ``[p_start / bound_factor, p_start * bound_factor]``.
     n_model_modes : int, optional
@@ -541,8 +544,9 @@ def update_model(
         ]
     )
     r = residuals(x)
-    m, n = r.shape[0], len(names)
-    variance = 1.0 if absolute_sigma or m <= n else float(r @ r) / (m - n)
+    n_pairs, n = used.shape[0], len(names)
+    r_freq = r[:n_pairs]
+    variance = 1.0 if absolute_sigma or n_pairs <= n else float(r_freq @ r_freq) / (n_pairs - n)
     _, s, vt = np.linalg.svd(jacobian, full_matrices=False)
     s_rel = s / s[0] if s[0] > 0.0 else np.zeros_like(s)
     live = s_rel >= 1e-12
