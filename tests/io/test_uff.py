@@ -182,3 +182,16 @@ def test_mismatched_frequency_axes_are_refused(tmp_path: Path, rng: np.random.Ge
     joined.write_bytes((tmp_path / "a.uff").read_bytes() + (tmp_path / "b.uff").read_bytes())
     with pytest.raises(ValidationError, match=r"joined\.uff: mismatched frequency axes"):
         read_uff(joined)
+
+
+def test_axis_six_digits_cannot_hold_is_written_as_binary_doubles(
+    tmp_path: Path, rng: np.random.Generator
+) -> None:
+    f = np.fft.rfftfreq(127, 0.01)  # step 0.7874015748... Hz
+    H = rng.normal(size=(f.size, 1, 1)) + 1j * rng.normal(size=(f.size, 1, 1))
+    path = tmp_path / "binary.uff"
+    write_uff(path, frf=FrequencyResponse(f, H, ("1+z",), ("2+z",)))
+    back = read_uff(path).frf
+    assert back is not None
+    np.testing.assert_array_equal(back.frequencies_hz, f)  # doubles: exact
+    np.testing.assert_array_equal(back.H, H)

@@ -2,7 +2,9 @@
 
 Data sets handled (pyuff's reader and writer; no parser of fusevib's own):
 
-- **58, functions at nodes** (read and write): FRFs (function type 4) become one
+- **58, functions at nodes** (read and write; written as ASCII doubles, ``%20.11e``, or as
+  binary doubles with explicit abscissae when 6 digits cannot hold the axis, since pyuff writes
+  an ASCII abscissa with ``%13.5e``): FRFs (function type 4) become one
   :class:`~fusevib.analysis.frequency.FrequencyResponse`, time responses (type 1) one
   :class:`~fusevib.core.signals.TimeSignals`; every record is also kept as a
   :class:`UffFunction` (node, direction, abscissa, units). The output of an FRF is named
@@ -27,6 +29,7 @@ Any file pyuff cannot read, or that holds none of the sets asked for, gives one
 from __future__ import annotations
 
 import enum
+import gc
 import os
 import tempfile
 import warnings
@@ -478,8 +481,15 @@ def write_uff(
         scratch = Path(tmp) / "data.uff"
         try:
             with warnings.catch_warnings():
-                warnings.simplefilter("ignore", DeprecationWarning)
-                pyuff.UFF(str(scratch)).write_sets(sets, mode="overwrite")
+                # pyuff 2.5.8's binary data set 58 reopens the file itself and leaves the last
+                # handle to the garbage collector (flushed and closed there, with a
+                # ResourceWarning): collected here, inside this context
+                warnings.simplefilter("ignore", ResourceWarning)
+                # 'add' on an empty file: in 'overwrite' mode the binary writer reopens the
+                # file for writing and loses the header just written
+                scratch.touch()
+                pyuff.UFF(str(scratch)).write_sets(sets, mode="add")
+                gc.collect()
         except Exception as exc:  # pyuff reports every failure as a bare Exception
             raise ValidationError(f"{target.name}: pyuff could not write the data: {exc}") from None
         content = scratch.read_bytes()
@@ -557,10 +567,17 @@ def _function_set(
     rsp_node, rsp_dir = _split_dof(response, "response")
     ref_node, ref_dir = (0, 0) if reference is None else _split_dof(reference, "reference")
     steps = np.diff(abscissa)
-    even = bool(steps.size) and bool(np.allclose(steps, steps[0], rtol=1e-9, atol=0.0))
+    even = bool(steps.size) and bool(np.allclose(steps, steps[0], rtol=1e-12, atol=0.0))
+    # The header holds the first abscissa and the step as %13.5e (6 digits), and ASCII records
+    # of an uneven abscissa hold it as %13.5e too: an axis that 6 digits do not hold exactly
+    # is written as binary doubles with explicit abscissa values instead.
+    exact = even and all(float(f"{v:13.5e}") == v for v in (float(abscissa[0]), float(steps[0])))
+    exact = exact and bool(
+        np.array_equal(abscissa, abscissa[0] + steps[0] * np.arange(abscissa.size))
+    )
     complex_data = np.iscomplexobj(ordinate)
     dset: dict[str, Any] = pyuff.prepare_58(
-        binary=0,
+        binary=0 if exact else 1,
         id1=f"fusevib {response}" + ("" if reference is None else f" / {reference}"),
         id2="NONE",
         id3="NONE",
@@ -577,7 +594,7 @@ def _function_set(
         ref_dir=ref_dir,
         ord_data_type=6 if complex_data else 4,
         num_pts=int(abscissa.size),
-        abscissa_spacing=1 if even else 0,
+        abscissa_spacing=1 if exact else 0,
         abscissa_min=float(abscissa[0]),
         abscissa_inc=float(steps[0]) if even else 0.0,
         abscissa_spec_data_type=_spec(abscissa_unit),
