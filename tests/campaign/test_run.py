@@ -168,3 +168,22 @@ def test_bad_workers_and_scheduler_are_refused_before_any_file(
     with pytest.raises(ValidationError, match=r"give `workers` or `scheduler`, not both"):
         run_campaign(tiny_spec, tmp_path / "c", workers=1, scheduler="tcp://127.0.0.1:1")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_signal_during_a_write_is_delivered_after_it() -> None:
+    import os
+    import signal
+
+    from fusevib.campaign.run import _held_signals
+
+    steps: list[str] = []
+
+    def write() -> None:
+        with _held_signals():
+            os.kill(os.getpid(), signal.SIGINT)
+            steps.append("write finished")  # not interrupted half-way
+
+    with pytest.raises(KeyboardInterrupt):
+        write()
+    assert steps == ["write finished"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

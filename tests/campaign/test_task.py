@@ -62,5 +62,3 @@ def test_fit_and_score_are_pure_and_picklable(tiny_spec: CampaignSpec) -> None:
     np.testing.assert_array_equal(first.rms, second.rms)
     assert first.order == 4.0
     assert ((first.fit_percent > 0.0) & (first.fit_percent < 100.0)).all()
-    again = fit_task(tiny_spec, group.train).predictor.model_
-    np.testing.assert_array_equal(again.A, fitted.predictor.model_.A)

@@ -1,0 +1,103 @@
+"""`fusevib campaign`: runs on the session's dask cluster; user mistakes exit 2 in one line."""
+
+from __future__ import annotations
+
+import json
+import socket
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from fusevib.campaign.example import EXAMPLE_TOML
+from fusevib.cli import main
+
+from .campaign import cluster
+from .campaign.conftest import CAMPAIGN_TOML, write_campaign
+
+
+@pytest.fixture(scope="module")
+def scheduler() -> Iterator[str]:
+    address = cluster.acquire()  # the session's cluster, shared with tests/campaign
+    yield address
+    cluster.release()
+
+
+def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    code = main(args)
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_a_campaign_runs_and_resumes(
+    tmp_path: Path, scheduler: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = write_campaign(tmp_path / "spec")
+    out = tmp_path / "out"
+    code, stdout, err = run(
+        ["campaign", str(spec), "--out", str(out), "--scheduler", scheduler, "--json"], capsys
+    )
+    assert (code, err) == (0, "")
+    summary = json.loads(stdout)
+    assert (summary["cases"], summary["done_before"], summary["tasks_submitted"]) == (8, 0, 8)
+    assert summary["workers"] == 2
+    assert [row["dof"] for row in summary["summary"]] == ["z", "rx", "ry"]
+    assert all(row["count"] == 6 for row in summary["summary"])
+    for name in ("campaign.zarr", "summary.csv", "summary.md", "figures/fit_vs_patches.png"):
+        assert (out / name).exists()
+    code, stdout, err = run(["campaign", str(spec), "--out", str(out)], capsys)
+    assert code == 0
+    assert stdout.startswith("8 cases (8 already done, 0 tasks on 0 workers)")
+    other = write_campaign(tmp_path / "other", CAMPAIGN_TOML.replace("seed = 11", "seed = 12"))
+    code, stdout, err = run(["campaign", str(other), "--out", str(out)], capsys)
+    assert code == 2
+    assert err.count("\n") == 1
+    assert "--out: " in err
+    assert "holds a campaign of a different spec" in err
+    assert "--force" in err
+
+
+def test_write_example(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = tmp_path / "campaign.toml"
+    assert run(["campaign", "--write-example", str(target)], capsys)[0] == 0
+    assert target.read_text() == EXAMPLE_TOML
+    code, _, err = run(["campaign", "--write-example", str(target)], capsys)
+    assert code == 2
+    assert "exists" in err
+
+
+def _closed_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--out", "{out}"], "CAMPAIGN: expected a CAMPAIGN.toml file or --example"),
+        (["{spec}"], "--out: expected the campaign directory"),
+        (["{bad}", "--out", "{out}"], "CAMPAIGN: bad.toml, line 2: sweep.bad: unknown key"),
+        (["{spec}", "--out", "{out}", "--workers", "0"], "--workers: expected a positive"),
+        (["{spec}", "--out", "{out}", "--scheduler", "nowhere"], "--scheduler: expected an"),
+        (["{spec}", "--out", "{out}", "--scheduler", "tcp://127.0.0.1:{port}"], "cannot connect"),
+    ],
+)
+def test_mistakes_exit_2_in_one_line_and_write_nothing(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    args: list[str],
+    message: str,
+) -> None:
+    monkeypatch.setattr("fusevib.campaign.run.CONNECT_TIMEOUT_S", 0.5)
+    spec = write_campaign(tmp_path / "spec")
+    bad = tmp_path / "spec" / "bad.toml"
+    bad.write_text("[sweep]\nbad = 1\n")
+    values = {"spec": spec, "bad": bad, "out": tmp_path / "out", "port": _closed_port()}
+    code, _, err = run(["campaign", *(a.format(**values) for a in args)], capsys)
+    assert code == 2
+    assert message in err
+    assert err.count("\n") == 1
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()
