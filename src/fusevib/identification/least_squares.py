@@ -23,6 +23,7 @@ import scipy.linalg
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.recursion import MODAL_CONDITION_LIMIT, filter_shared_parts, propagate
 from fusevib.core.validation import FloatArray
+from fusevib.identification.filtered_gram import FilteredGram
 
 
 @dataclass(frozen=True)
@@ -256,12 +257,12 @@ def fit_simulation(
     extra = n_exp if estimate_x0 else 0
     m_ext = m + extra  # the initial states act as extra inputs (an impulse just before k = 0)
     n_sig = filters.poles.size
-    P = np.zeros((n_sig * m_ext, n_sig * m_ext))
+    gram = FilteredGram(filters, m, m_ext)
     SY = np.zeros((n_sig * m_ext, p))
-    SU = np.zeros((n_sig * m_ext, m))
     UU = np.zeros((m, m))
     UY = np.zeros((m, p))
     chunk = max(MIN_CHUNK_SAMPLES, int(CHUNK_BYTES // (8 * n_sig * m_ext)))
+    distinct = filters.poles[~filters.imaginary].astype(complex)
     for e, (u_all, y_all) in enumerate(zip(u, y, strict=True)):
         carry = None
         for start in range(0, u_all.shape[0], chunk):  # one chunk unless the record is long
@@ -272,11 +273,22 @@ def fit_simulation(
                 S[:, :, m:] = 0.0
                 S[:, :, m + e] = filters.free_response(ue.shape[0], offset=start)
             flat = S.reshape(ue.shape[0], n_sig * m_ext)
-            P += flat.T @ flat
+            gram.add(flat, ue)
             SY += flat.T @ ye
-            SU += flat.T @ ue
             UU += ue.T @ ue
             UY += ue.T @ ye
+        # The filter states at the record's ends: zero and ``carry`` for the inputs; one and
+        # ``lambda^N`` for this record's initial-state column.
+        first = np.zeros((distinct.size, m_ext), dtype=complex)
+        last = np.zeros((distinct.size, m_ext), dtype=complex)
+        if carry is not None:
+            last[:, :m] = carry
+        if extra:
+            first[:, m + e] = 1.0
+            last[:, m + e] = distinct ** u_all.shape[0]
+        gram.add_record(first, last)
+    P = gram.gram(UU)
+    SU = gram.SU
     T = filters.T  # (p, s, r)
     P4 = P.reshape(n_sig, m_ext, n_sig, m_ext)
     normal_bb = np.einsum("jsr,sitk,jtR->riRk", T, P4, T, optimize=True).reshape(
