@@ -133,7 +133,9 @@ def held_out_fit(
     The predictor is linear in the chosen candidates' samples ``k, k-1, .., k-lags+1`` (an
     FIR least-squares fit with a constant), fitted on the training record and scored on the
     test record by the NRMSE fit ``100 (1 - ||y - yhat|| / ||y - mean(y)||)``, averaged over
-    the outputs.
+    the outputs. The training Gram matrix of every candidate's regressors is formed once, so
+    a score costs one small solve (the normal equations of the chosen columns) and one
+    product with the test regressors.
 
     Parameters
     ----------
@@ -174,21 +176,28 @@ def held_out_fit(
             f"test_outputs: expected {Ya.shape[1]} outputs like train_outputs, got {Yb.shape[1]}"
         )
 
-    def regressors(X: FloatArray, index: Sequence[int]) -> FloatArray:
-        n = X.shape[0] - n_lags + 1
-        columns = [
-            X[n_lags - 1 - lag : n_lags - 1 - lag + n][:, list(index)] for lag in range(n_lags)
-        ]
-        return np.hstack([np.ones((n, 1)), *columns])
+    count = Xa.shape[1]
 
-    target_a, target_b = Ya[n_lags - 1 :], Yb[n_lags - 1 :]
-    spread = np.linalg.norm(target_b - target_b.mean(axis=0), axis=0)
+    def regressors(X: FloatArray) -> FloatArray:
+        """Stack a constant, then every candidate at lag 0, then at lag 1, ..."""
+        n = X.shape[0] - n_lags + 1
+        lagged = [X[n_lags - 1 - lag : n_lags - 1 - lag + n] for lag in range(n_lags)]
+        return np.hstack([np.ones((n, 1)), *lagged])
+
+    # The training Gram matrix once: each score solves only its own small system.
+    Phi_a, Phi_b = regressors(Xa), regressors(Xb)
+    gram = Phi_a.T @ Phi_a
+    cross = Phi_a.T @ Ya[n_lags - 1 :]
+    target = Yb[n_lags - 1 :]
+    spread = np.linalg.norm(target - target.mean(axis=0), axis=0)
     if np.any(spread == 0.0):
         raise ValidationError("test_outputs: an output is constant; its fit is undefined")
 
     def score(indices: Sequence[int]) -> float:
-        theta = np.linalg.lstsq(regressors(Xa, indices), target_a, rcond=None)[0]
-        error = np.linalg.norm(target_b - regressors(Xb, indices) @ theta, axis=0)
+        index = np.asarray(indices, dtype=int)
+        columns = np.concatenate([[0], *[1 + lag * count + index for lag in range(n_lags)]])
+        theta = np.linalg.lstsq(gram[np.ix_(columns, columns)], cross[columns], rcond=None)[0]
+        error = np.linalg.norm(target - Phi_b[:, columns] @ theta, axis=0)
         return float(np.mean(100.0 * (1.0 - error / spread)))
 
     return score
