@@ -83,6 +83,17 @@ def test_recovers_three_parameters_perturbed_by_20_percent_within_2_percent() ->
     off = result.correlation[~np.eye(3, dtype=bool)]
     assert np.all(np.abs(off) < MAX_CORRELATION)
     assert result.value(EI) == result.updated_values[0]
+    assert not result.at_bound.any()
+
+
+def test_a_parameter_pushed_past_its_bound_is_flagged() -> None:
+    start = small_explicit_aircraft()
+    truth = perturbed(start, {EI: 1.5})
+    geometry, labels = wing_sensor_geometry(start)
+    test = simulated_test(truth, geometry, labels, n_modes=8)
+    result = update_model(start, test, geometry, [EI], bound_factor=1.2)
+    assert result.at_bound.tolist() == [True]
+    assert result.updated_values[0] == pytest.approx(1.2 * result.start_values[0], rel=1e-6)
 
 
 def test_torsion_is_not_identifiable_from_vertical_sensors_on_the_elastic_axis() -> None:

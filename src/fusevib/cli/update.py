@@ -64,14 +64,16 @@ def _summary(result: UpdateResult, out: Path | None) -> dict[str, Any]:
             "change_percent": _number(change),
             "sigma_percent": _number(100.0 * sigma),
             "identifiable": bool(ok),
+            "at_bound": bool(bounded),
         }
-        for name, start, value, change, sigma, ok in zip(
+        for name, start, value, change, sigma, ok, bounded in zip(
             result.parameters,
             result.start_values,
             result.updated_values,
             result.changes_percent,
             result.relative_sigma,
             result.identifiable,
+            result.at_bound,
             strict=True,
         )
     ]
@@ -140,6 +142,9 @@ def _print_tables(result: UpdateResult, out: Path | None) -> None:
     singular = ", ".join(f"{s:.3g}" for s in result.singular_values)
     console().print(f"relative singular values: {singular}")
     console().print(f"identifiability: {result.verdict}")
+    for name, bounded in zip(result.parameters, result.at_bound, strict=True):
+        if bounded:
+            console().print(f"{name} ended on its bound (--bound-factor): its value is not a fit")
 
 
 @app.command()

@@ -313,6 +313,9 @@ class UpdateResult:
         FE modal analyses run (solver and statistics).
     message : str
         The solver's termination message.
+    at_bound : ndarray of bool, shape (n_parameters,)
+        Parameters that ended on a bound (``p_start * bound_factor`` or ``/``): the test asks
+        for more change than allowed, and their uncertainty is not meaningful.
     """
 
     parameters: tuple[str, ...]
@@ -335,6 +338,7 @@ class UpdateResult:
     cost_after: float
     n_evaluations: int
     message: str
+    at_bound: np.ndarray
 
     @property
     def all_identifiable(self) -> bool:
@@ -582,4 +586,5 @@ def update_model(
         cost_after=0.5 * float(r @ r),
         n_evaluations=evaluations,
         message=str(solution.message),
+        at_bound=readonly(np.abs(x) >= bound * (1.0 - 1e-6)),
     )
