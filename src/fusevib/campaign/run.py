@@ -16,13 +16,13 @@ over, so an interrupted run leaves a store a rerun resumes.
 from __future__ import annotations
 
 import contextlib
+import itertools
 import logging
 import math
 import os
 import re
 import signal
 import time
-from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,12 +31,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fusevib.campaign.cases import Case, groups
+from fusevib.campaign.cases import Case, groups, iter_cases
 from fusevib.campaign.spec import CampaignSpec, TaskKind
 from fusevib.campaign.store import (
     STORE_NAME,
     done_mask,
-    pending_cases,
     prepare_store,
     store_matches,
     write_result,
@@ -284,6 +283,11 @@ def run_campaign(
     )
 
 
+def _pending(spec: CampaignSpec, done: np.ndarray) -> Iterator[Case]:
+    """Yield the cases not done, in C order."""
+    return (case for case in iter_cases(spec) if not done[case.index])
+
+
 def _execute(
     client: Any,
     spec: CampaignSpec,
@@ -301,7 +305,8 @@ def _execute(
     finished = int(done.sum())
     pipeline = _distributed().as_completed(loop=client.loop)
     meta: dict[Any, tuple[str, Any]] = {}
-    queue: deque[tuple[Callable[..., CaseResult], tuple[Any, ...], Case]] = deque()
+    # Tasks not yet submitted: generators, so that a large campaign is never listed whole.
+    queue: list[Iterator[tuple[Callable[..., CaseResult], tuple[Any, ...], Case]]] = []
     submitted = 0
 
     def flat(case: Case) -> int:
@@ -311,11 +316,11 @@ def _execute(
         return index
 
     if spec.task is TaskKind.FLY:
-        queue.extend((fly_task, (spec, c), c) for c in pending_cases(spec, done))
+        queue.append((fly_task, (spec, c), c) for c in _pending(spec, done))
     elif spec.task is TaskKind.SCORE:
         assert spec.predictor.file is not None
         given = client.scatter(load_predictor(spec.predictor.file), hash=False)
-        queue.extend((score_task, (spec, c, given), c) for c in pending_cases(spec, done))
+        queue.append((score_task, (spec, c, given), c) for c in _pending(spec, done))
     else:
         saved_dir = out_dir / PREDICTORS_DIR
         saved_dir.mkdir(exist_ok=True)
@@ -335,14 +340,19 @@ def _execute(
                 meta[fitted] = ("fit", (group, saved))
                 pipeline.add(fitted)
                 submitted += 1
-            queue.extend((score_task, (spec, c, fitted), c) for c in score_todo)
+            queue.append(iter([(score_task, (spec, c, fitted), c) for c in score_todo]))
     window = max(2, TASKS_PER_WORKER * n_workers)
     in_flight = 0
 
+    tasks = itertools.chain.from_iterable(queue)
+
     def top_up() -> None:
         nonlocal in_flight, submitted
-        while queue and in_flight < window:
-            function, args, case = queue.popleft()
+        while in_flight < window:
+            item = next(tasks, None)
+            if item is None:
+                return
+            function, args, case = item
             future = client.submit(function, *args, key=f"{prefix}-case-{flat(case)}", pure=False)
             meta[future] = ("case", case)
             pipeline.add(future)
