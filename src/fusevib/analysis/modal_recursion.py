@@ -19,18 +19,19 @@ and passes of :data:`RECORDS_PER_PASS` records:
    when ``D`` is not zero.
 
 Cost per record and sample (:meth:`ModalRecursion.flops_per_sample`), with ``m`` inputs,
-``k`` forcing channels (``n_b`` blocks with one modal force per mode, ``2 n_b`` otherwise;
-twice that with the first-order hold), ``n_c`` state columns read by ``C`` and ``p``
-outputs::
+``n_b`` blocks, ``k`` forcing channels (``n_b`` with one modal force per mode; otherwise
+``2 n_b``, or ``4 n_b`` with the first-order hold), ``n_c`` state columns read by ``C`` and
+``p`` outputs::
 
     2 m k  +  2 n_b (6 n_b with FOH)  +  8 n_b  +  2 p n_c  (+ 2 p m with a direct term)
 
-flops: the forcing GEMM, the scaling of the modal forces (one modal force per mode only), the
-recursion, the outputs GEMM. For the 40-mode aircraft (60 nodal loads in, 6 fuselage DOF and
-60 patch voltages out, ZOH) that is ``4800 + 80 + 320 + 5280 = 10,480`` flops. Memory: the outputs, ``8 p``
-bytes per record and sample, and one pass's work arrays (:meth:`ModalRecursion.work_bytes`,
-about 40 MB for that model), checked by :func:`fusevib.core.memory.check_memory` before
-anything is allocated.
+flops: the forcing GEMM, the scaling of the modal forces (one modal force per mode only),
+the recursion, the outputs GEMM. For the 40-mode aircraft (60 nodal loads in, 6 fuselage
+DOF and 60 patch voltages out, ZOH) that is ``4800 + 80 + 320 + 5280 = 10,480`` flops.
+Memory: the outputs, ``8 p`` bytes per record and sample, and one pass's work arrays
+(:meth:`ModalRecursion.work_bytes`, 16 MiB for that model), checked by
+:func:`fusevib.core.memory.check_memory` before anything is allocated. The recursion's four
+elementwise passes per sample are memory-bound numpy calls; the two GEMMs run at BLAS speed.
 
 A model whose state matrix couples more than two states is not in this form: use
 :func:`fusevib.core.recursion.propagate` (:func:`fusevib.analysis.transient.simulate_many`
