@@ -40,6 +40,7 @@ def campaign(
         Path | None,
         typer.Argument(
             help="CAMPAIGN.toml (start from 'fusevib campaign --write-example FILE').",
+            metavar="CAMPAIGN",
             show_default=False,
         ),
     ] = None,
