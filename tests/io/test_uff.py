@@ -195,3 +195,25 @@ def test_axis_six_digits_cannot_hold_is_written_as_binary_doubles(
     assert back is not None
     np.testing.assert_array_equal(back.frequencies_hz, f)  # doubles: exact
     np.testing.assert_array_equal(back.H, H)
+
+
+def test_type15_nodes_written_by_pyuff_are_read(tmp_path: Path) -> None:
+    import pyuff
+
+    path = tmp_path / "nodes15.unv"
+    dset = pyuff.prepare_15(
+        node_nums=[4, 9],
+        def_cs=[0, 0],
+        disp_cs=[0, 0],
+        color=[1, 1],
+        x=[0.0, 0.25],
+        y=[0.5, 0.0],
+        z=[0.0, -0.125],
+    )
+    pyuff.UFF(str(path)).write_sets([dset], mode="overwrite")
+    back = read_uff(path)
+    np.testing.assert_array_equal(back.node_ids, [4, 9])
+    # data set 15 stores coordinates as %13.5e: these values are exact in 6 digits
+    np.testing.assert_array_equal(back.node_coordinates_m, [[0.0, 0.5, 0.0], [0.25, 0.0, -0.125]])
+    assert back.frf is None
+    assert back.modes is None
