@@ -51,14 +51,14 @@ def test_hammer_coherence_matches_an_independent_computation(
         np.sum(np.abs(X) ** 2, 0) * np.sum(np.abs(Y) ** 2, 0)
     )
     f = np.fft.rfftfreq(n, 1.0 / 25600.0)
-    first_bad = f[1:][gamma2[1:] < GOOD_COHERENCE][0]
     hammer = section[0].metrics["hammer"]
     assert hammer["n_averages"] == 5
-    assert hammer["coherence_good_up_to_hz"] == first_bad
-    below = (f > 0) & (f < first_bad)
-    assert hammer["mean_coherence_below"] == pytest.approx(gamma2[below].mean(), rel=1e-9)
+    assert hammer["band_hz"] == [1.0, 12800.0]
+    assert hammer["first_below_hz"] == f[1:][gamma2[1:] < GOOD_COHERENCE][0]
+    assert hammer["fraction_good"] == pytest.approx(np.mean(gamma2[1:] >= GOOD_COHERENCE), abs=0)
+    assert hammer["mean_coherence"] == pytest.approx(gamma2[1:].mean(), rel=1e-9)
     # For one input H2 / H1 = 1 / coherence.
-    assert hammer["max_h2_over_h1_below"] == pytest.approx(1 / gamma2[below].min(), rel=1e-9)
+    assert hammer["max_h2_over_h1"] == pytest.approx(1 / gamma2[1:].min(), rel=1e-9)
 
 
 def test_beam_modes_sit_on_the_frf_peaks(section: tuple[ChapterResult, Path]) -> None:
@@ -95,8 +95,10 @@ def test_notes_quote_the_metrics(section: tuple[ChapterResult, Path]) -> None:
     upd = result.metrics["updating"]
     assert f"EI_flap +20 % recovered to {upd['error_percent'][0]:+.2f} %" in result.notes[2]
     hammer = result.metrics["hammer"]
-    assert f"up to {hammer['coherence_good_up_to_hz']:g} Hz" in result.notes[0]
+    assert f"first falls below at {hammer['first_below_hz']:g} Hz" in result.notes[0]
     assert "the updating returns no value for it" in result.notes[3]
-    # Without a good band the hammer note says so rather than quoting a mean.
-    metrics = {**result.metrics, "hammer": {**hammer, "mean_coherence_below": None}}
-    assert notes(metrics)[0].endswith(f"{hammer['coherence_good_up_to_hz']:g} Hz.")
+    # Coherence never below the level: no drop quoted.
+    metrics = {**result.metrics, "hammer": {**hammer, "first_below_hz": None}}
+    assert "first falls below" not in notes(metrics)[0]
+    assert hammer["h_at_first_below_over_median"] < 0.1
+    assert "(an anti-resonance: little response above the noise)" in result.notes[0]

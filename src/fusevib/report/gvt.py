@@ -51,6 +51,8 @@ NOISE, SEED = 0.01, 0
 FORCE_FRACTION, EXPONENTIAL_END = 0.01, 0.01
 #: Coherence above which an FRF estimate is called reliable.
 GOOD_COHERENCE = 0.9
+#: |H| below this fraction of its median over the band marks an anti-resonance.
+ANTIRESONANCE = 0.1
 #: The beam's fitted band (Hz).
 BEAM_BAND_HZ = (10.0, 1000.0)
 
@@ -152,16 +154,13 @@ def _hammer(figures_dir: Path, result: ChapterResult, h1: EstimatedFrf, h2: Esti
     H1 = np.abs(np.asarray(h1.frf.H)[:, 0, 0])
     H2 = np.abs(np.asarray(h2.frf.H)[:, 0, 0])
     coherence = np.asarray(h1.coherence, dtype=float)[:, 0]
-    above = f > 0.0
-    # The first frequency (above DC) where the coherence drops below GOOD_COHERENCE.
-    bad = np.flatnonzero(above & (coherence < GOOD_COHERENCE))
-    good_up_to = float(f[bad[0]]) if bad.shape[0] else float(f[-1])
-    shown = above & (f <= min(2.0 * good_up_to, float(f[-1])))
+    shown = f > 0.0  # DC left out: the log axis, and no information on a structure
+    bad = np.flatnonzero(shown & (coherence < GOOD_COHERENCE))
     fig = Figure(figsize=(8.0, 5.2), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
     top.semilogy(f[shown], H1[shown], color=plots.PALETTE[0], label="H1")
     top.semilogy(f[shown], H2[shown], "--", color=plots.PALETTE[1], label="H2")
-    top.set_ylabel("|H| (response / force, units not stated)")
+    top.set_ylabel("|H| (units not stated)")
     top.legend(fontsize=8)
     top.grid(True, which="both", alpha=0.3)
     bottom.plot(f[shown], coherence[shown], color=plots.PALETTE[2])
@@ -178,15 +177,21 @@ def _hammer(figures_dir: Path, result: ChapterResult, h1: EstimatedFrf, h2: Esti
         f"{100 * EXPONENTIAL_END:g} %), and the coherence (grey: {GOOD_COHERENCE:g}).",
         fig,
     )
-    band = above & (f < good_up_to)
+    first = int(bad[0]) if bad.shape[0] else None
     return {
         "n_averages": h1.n_averages,
         "dt_s": h1.dt_s,
         "resolution_hz": float(f[1] - f[0]),
+        "band_hz": [float(f[shown][0]), float(f[-1])],
         "good_coherence": GOOD_COHERENCE,
-        "coherence_good_up_to_hz": good_up_to,
-        "mean_coherence_below": float(np.mean(coherence[band])) if band.any() else None,
-        "max_h2_over_h1_below": float(np.max(H2[band] / H1[band])) if band.any() else None,
+        "fraction_good": float(np.mean(coherence[shown] >= GOOD_COHERENCE)),
+        "mean_coherence": float(np.mean(coherence[shown])),
+        "first_below_hz": None if first is None else float(f[first]),
+        # |H1| there against its median over the band: a dip (anti-resonance) reads << 1.
+        "h_at_first_below_over_median": None
+        if first is None
+        else float(H1[first] / np.median(H1[shown])),
+        "max_h2_over_h1": float(np.max(H2[shown] / H1[shown])),
     }
 
 
@@ -316,17 +321,19 @@ def notes(metrics: dict[str, Any]) -> list[str]:
         )
     )
     axis = upd["elastic_axis_only"]
-    mean = hammer["mean_coherence_below"]
+    first, dip = hammer["first_below_hz"], hammer["h_at_first_below_over_median"]
+    where = ""
+    if first is not None:
+        where = f"; it first falls below at {first:g} Hz, where |H1| is {dip:.3g} times its median"
+        if dip < ANTIRESONANCE:
+            where += " (an anti-resonance: little response above the noise)"
     return [
         f"Hammer test: {hammer['n_averages']} hits averaged at {hammer['resolution_hz']:g} Hz "
-        f"resolution; the coherence stays above {hammer['good_coherence']:g} up to "
-        f"{hammer['coherence_good_up_to_hz']:g} Hz"
-        + (
-            f" (mean {mean:.4f} below it; H2 exceeds H1 by at most "
-            f"{100 * (hammer['max_h2_over_h1_below'] - 1):.2f} % there)."
-            if mean is not None
-            else "."
-        ),
+        f"resolution; from {hammer['band_hz'][0]:g} to {hammer['band_hz'][1]:g} Hz the "
+        f"coherence is at least {hammer['good_coherence']:g} in "
+        f"{100 * hammer['fraction_good']:.1f} % of the bins (mean {hammer['mean_coherence']:.4f})"
+        f"{where}. H2 exceeds H1 by at most a factor {hammer['max_h2_over_h1']:.3g} (for one "
+        "input H2 / H1 is 1 / coherence).",
         f"Measured beam, pLSCF in {beam['band_hz'][0]:g}-{beam['band_hz'][1]:g} Hz: "
         f"{len(beam['natural_frequencies_hz'])} modes, {listing} (damping ratio in brackets).",
         f"Model updating ({upd['n_elements']} elements a wing, {upd['n_sensors']} vertical "
