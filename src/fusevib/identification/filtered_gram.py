@@ -127,8 +127,8 @@ class FilteredGram:
         m, me, lam = self.m, self.m_ext, self.poles
         SU4 = self.SU.reshape(self.n_signals, me, m)
         Q = np.zeros((lam.size, me, me), dtype=complex)  # sum a u_ext^T
-        for q, s in enumerate(self.slots):
-            Q[q, :, :m] = SU4[s] + (1j * SU4[s + 1] if self.has_imag[q] else 0.0)
+        for q, slot in enumerate(self.slots):
+            Q[q, :, :m] = SU4[slot] + (1j * SU4[slot + 1] if self.has_imag[q] else 0.0)
         R = np.zeros((me, me))
         R[:m, :m] = UU
         P4 = np.zeros((self.n_signals, me, self.n_signals, me))

@@ -152,7 +152,9 @@ def _fit_b_d(
     A: FloatArray, C: FloatArray, z: ComplexArray, H: ComplexArray, feedthrough: bool
 ) -> tuple[FloatArray, FloatArray]:
     n, (n_freq, p, m) = A.shape[0], H.shape
-    F = np.stack([C @ np.linalg.inv(zk * np.eye(n) - A) for zk in z])  # (n_freq, p, n)
+    # F[k] = C (z_k I - A)^-1, all frequencies in one batched solve of (z_k I - A)^T F[k]^T = C^T.
+    resolvent_T = z[:, None, None] * np.eye(n) - A.T  # (n_freq, n, n)
+    F = np.linalg.solve(resolvent_T, np.broadcast_to(C.T, (z.size, n, p))).transpose(0, 2, 1)
     blocks = [F] + ([np.broadcast_to(np.eye(p), (n_freq, p, p))] if feedthrough else [])
     regressor = np.concatenate(blocks, axis=2).reshape(n_freq * p, -1)
     target = H.reshape(n_freq * p, m)
