@@ -38,8 +38,13 @@ import numpy as np
 
 from fusevib.analysis.frequency import FrequencyResponse
 from fusevib.core.exceptions import ValidationError
+from fusevib.core.memory import check_memory
 from fusevib.core.validation import ArrayInput, ComplexArray, FloatArray, as_labels, readonly
 from fusevib.gvt.windows import Window
+
+#: Peak bytes per sample of one record's segments: the stacked copy (8), the windowed copy (8)
+#: and the complex spectra (16, half the samples, twice for the FFT's work space).
+SEGMENT_BYTES_PER_VALUE = 32
 
 
 class FrfEstimator(enum.Enum):
@@ -219,6 +224,14 @@ def estimate_frf(
     Gxx = np.zeros((n_f, n_in, n_in), dtype=complex)
     Gyx = np.zeros((n_f, n_out, n_in), dtype=complex)
     Gyy_diag = np.zeros((n_f, n_out))
+    longest = max(x.shape[0] for x in x_records)
+    n_segments = (longest - length) // step + 1
+    check_memory(
+        n_segments * length * (n_in + n_out) * SEGMENT_BYTES_PER_VALUE,
+        f"segment_samples, overlap: {n_segments} segments of {length} samples of "
+        f"{n_in + n_out} channels in one record",
+        advice="less overlap, or records cut into several files",
+    )
     need_full_gyy = estimator is FrfEstimator.H2 and n_in > 1
     Gyy = np.zeros((n_f, n_out, n_out), dtype=complex) if need_full_gyy else None
     n_avg = 0
