@@ -9,8 +9,10 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pytest
 
+from fusevib.analysis.frequency import FrequencyResponse
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.gvt.fe_modes import SensorGeometry, simulate_gvt, wing_sensor_geometry
+from fusevib.gvt.extraction import extract_modes
+from fusevib.gvt.fe_modes import SensorGeometry, fe_modes, simulate_gvt, wing_sensor_geometry
 from fusevib.gvt.modeset import ModeSet
 from fusevib.gvt.updating import (
     MAX_CORRELATION,
@@ -94,6 +96,33 @@ def test_a_parameter_pushed_past_its_bound_is_flagged() -> None:
     result = update_model(start, test, geometry, [EI], bound_factor=1.2)
     assert result.at_bound.tolist() == [True]
     assert result.updated_values[0] == pytest.approx(1.2 * result.start_values[0], rel=1e-6)
+
+
+def test_updates_from_modes_extracted_from_frfs() -> None:
+    """The whole chain: FRFs of the perturbed aircraft, pLSCF modes (complex), updating."""
+    start = small_explicit_aircraft()
+    truth = dataclasses.replace(perturbed(start, {EI: 1.2, TOP: 1.2}), damping_ratio=0.02)
+    geometry, labels = wing_sensor_geometry(start)
+    modes = fe_modes(truth, geometry, labels, n_modes=30)
+    f = np.arange(1.0, 30.0, 0.05)
+    w, wr, zeta = (
+        2 * np.pi * f[:, None],
+        2 * np.pi * modes.natural_frequencies_hz,
+        modes.damping_ratios,
+    )
+    phi = modes.mode_shapes.real
+    refs = [labels.index("1042+z"), labels.index("2041+z")]  # right tip LE, left tip TE
+    # Receptance by modal superposition, sum_r phi_r phi_r^T / (w_r^2 - w^2 + 2 i zeta_r w_r w).
+    H = np.einsum("jr,kr,fr->fjk", phi, phi[refs], 1.0 / (wr**2 - w**2 + 2j * zeta * wr * w))
+    frf = FrequencyResponse(
+        frequencies_hz=f, H=H, output_names=labels, input_names=tuple(labels[i] for i in refs)
+    )
+    extracted = extract_modes(frf, fmin_hz=1.0, fmax_hz=30.0).modes
+    assert np.iscomplexobj(extracted.mode_shapes)
+    result = update_model(start, extracted, geometry, [EI, TOP])
+    assert result.verdict == "identifiable"
+    errors = result.updated_values / parameter_values(truth, [EI, TOP]) - 1.0
+    assert np.all(np.abs(errors) < 1e-4), errors
 
 
 def test_torsion_is_not_identifiable_from_vertical_sensors_on_the_elastic_axis() -> None:
