@@ -217,3 +217,12 @@ def test_type15_nodes_written_by_pyuff_are_read(tmp_path: Path) -> None:
     np.testing.assert_array_equal(back.node_coordinates_m, [[0.0, 0.5, 0.0], [0.25, 0.0, -0.125]])
     assert back.frf is None
     assert back.modes is None
+
+
+def test_an_frf_with_nan_is_refused_before_writing(tmp_path: Path) -> None:
+    H = np.ones((4, 1, 1), dtype=complex)
+    H[0] = np.nan  # as estimate_frf gives where the excitation has no energy
+    frf = FrequencyResponse(np.arange(4.0), H, ("1+z",), ("2+z",))
+    with pytest.raises(ValidationError, match=r"frf: the FRF is NaN or infinite at 1 .* 0 Hz"):
+        write_uff(tmp_path / "nan.uff", frf=frf)
+    assert not (tmp_path / "nan.uff").exists()

@@ -183,7 +183,9 @@ def estimate_frf(
     Returns
     -------
     EstimatedFrf
-        The FRF, both coherences and the number of averages.
+        The FRF, both coherences and the number of averages. Where the excitation has no
+        energy (``Gxx = 0``, e.g. at DC with ``remove_mean``) the FRF is NaN and the
+        coherence 0.
 
     Raises
     ------

@@ -212,7 +212,10 @@ def write_frf_netcdf(
     resolve_output(target, "path")
     if target.exists() and not overwrite:
         raise ValidationError(f"path: {str(target)!r} exists; pass overwrite=True to replace it")
+    from fusevib.io.uff import check_finite_frf
+
     H = np.asarray(frf.H)
+    check_finite_frf(H, np.asarray(frf.frequencies_hz), "frf")
     n_f, n_out, n_in = H.shape
     out_units = tuple(frf.output_units) or ("",) * n_out
     in_units = tuple(frf.input_units) or ("",) * n_in

@@ -613,6 +613,7 @@ def _function_set(
 def _frf_sets(frf: FrequencyResponse, quantity: FrfQuantity | None) -> list[dict[str, Any]]:
     H = np.asarray(frf.H)
     f = np.asarray(frf.frequencies_hz, dtype=float)
+    check_finite_frf(H, f, "frf")
     n_out, n_in = H.shape[1], H.shape[2]
     out_units = tuple(frf.output_units) or ("",) * n_out
     in_units = tuple(frf.input_units) or ("",) * n_in
@@ -635,6 +636,27 @@ def _frf_sets(frf: FrequencyResponse, quantity: FrfQuantity | None) -> list[dict
                 )
             )
     return sets
+
+
+def check_finite_frf(H: NDArray[Any], frequencies_hz: FloatArray, name: str) -> None:
+    """Refuse an FRF with NaN or inf (where an estimate had no excitation) before writing it.
+
+    Parameters
+    ----------
+    H : ndarray, shape (n_f, n_outputs, n_inputs)
+        The FRF.
+    frequencies_hz : ndarray, shape (n_f,)
+        Its frequencies (Hz), for the message.
+    name : str
+        The argument, for the message.
+    """
+    bad = ~np.all(np.isfinite(H.reshape(H.shape[0], -1)), axis=1)
+    if bad.any():
+        where = np.asarray(frequencies_hz)[bad]
+        raise ValidationError(
+            f"{name}: the FRF is NaN or infinite at {int(bad.sum())} frequencies, first "
+            f"{where[0]:g} Hz (no excitation there?); select the frequencies to write first"
+        )
 
 
 def _unit_quantity(unit: str) -> FrfQuantity | None:
