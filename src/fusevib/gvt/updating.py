@@ -71,7 +71,7 @@ class IdentifiabilityError(ModelError):
 
 
 def updatable_parameters(config: AircraftConfig) -> tuple[str, ...]:
-    """TOML paths of the parameters :func:`update_model` can tune for this aircraft.
+    """List the TOML paths of the parameters ``update_model`` can tune for this aircraft.
 
     A solid wing section offers ``wing.section.thickness`` and ``wing.section.material.E``,
     ``.nu``, ``.rho``; an explicit one its ``EI_flap``, ``EI_chord``, ``GJ``, ``EA``,
@@ -277,7 +277,9 @@ def write_parameters(
 
 @dataclass(frozen=True, eq=False)
 class UpdateResult:
-    """What :func:`update_model` found (see the module docstring for the method).
+    """Parameter values, uncertainty, identifiability and residuals found by ``update_model``.
+
+    The method is in the module docstring.
 
     Attributes
     ----------
