@@ -115,3 +115,26 @@ def test_netcdf_writer_refuses_existing_file(tmp_path: Path, rng: np.random.Gene
     assert path.read_text() == "keep"
     write_frf_netcdf(path, _frf(rng), overwrite=True)
     assert read_frf(path).H.shape == (11, 2, 3)
+
+
+def test_damaged_netcdf4_files_are_one_validation_error(
+    tmp_path: Path, rng: np.random.Generator
+) -> None:
+    """Overwritten bytes anywhere give a ValidationError naming the file.
+
+    Nothing may be printed by a finalizer either: pytest turns an "Exception ignored" into a
+    failure (h5netcdf 1.9 printed one for files h5py opens but cannot read the root of).
+    """
+    path = tmp_path / "frf.nc"
+    write_frf_netcdf(path, _frf(rng))
+    good = path.read_bytes()
+    damaged = tmp_path / "damaged.nc"
+    for _ in range(60):
+        data = bytearray(good)
+        start = int(rng.integers(0, len(data)))
+        data[start : start + int(rng.integers(1, 200))] = b"\x00\xff" * 7
+        damaged.write_bytes(bytes(data))
+        try:
+            read_frf(damaged)
+        except ValidationError as exc:
+            assert "damaged.nc" in str(exc)

@@ -245,6 +245,32 @@ def _read_netcdf(source: Path) -> tuple[FloatArray, list[str], list[str]]:
     return _columns_from_variables(variables, source)
 
 
+def check_hdf5_opens(source: Path) -> None:
+    """Open an HDF5 file with h5py and close it; refuse one h5py cannot open.
+
+    h5netcdf 1.9 fails a second time, in its finalizer (an ``AttributeError`` printed as
+    "Exception ignored"), on a file h5py cannot open or whose root attributes it cannot read,
+    so such a file is refused here before h5netcdf sees it.
+
+    Parameters
+    ----------
+    source : Path
+        The file.
+
+    Raises
+    ------
+    ValidationError
+        Naming the file, with h5py's reason.
+    """
+    import h5py  # type: ignore[import-untyped]
+
+    try:
+        with h5py.File(source, "r") as handle:
+            handle.attrs.get("_nc3_strict")  # what h5netcdf reads before it can close again
+    except Exception as exc:  # OSError for damaged files; anything else is damage too
+        raise ValidationError(f"{source.name}: cannot read NetCDF-4 (HDF5): {exc}") from None
+
+
 def _read_netcdf4_variables(source: Path) -> dict[str, tuple[tuple[str, ...], Any, object]]:
     """Variables of a NetCDF-4 (HDF5) file through xarray's h5netcdf engine, as scipy's reader.
 
@@ -254,6 +280,7 @@ def _read_netcdf4_variables(source: Path) -> dict[str, tuple[tuple[str, ...], An
     """
     import xarray as xr
 
+    check_hdf5_opens(source)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")

@@ -33,6 +33,7 @@ from fusevib.analysis.frequency import FrequencyResponse
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import FloatArray, readonly
 from fusevib.io.atomic import atomic_write_bytes, resolve_output
+from fusevib.io.data import check_hdf5_opens
 from fusevib.io.text import check_file_size
 
 UFF_SUFFIXES = (".uff", ".unv")
@@ -107,6 +108,7 @@ def open_netcdf(source: Path) -> Any:
     with source.open("rb") as handle:
         magic = handle.read(8)
     if magic.startswith(b"\x89HDF"):
+        check_hdf5_opens(source)
         engine = "h5netcdf"
     elif magic.startswith(b"CDF"):
         engine = "scipy"
