@@ -129,12 +129,15 @@ def test_damaged_netcdf4_files_are_one_validation_error(
     write_frf_netcdf(path, _frf(rng))
     good = path.read_bytes()
     damaged = tmp_path / "damaged.nc"
+    messages = []
     for _ in range(60):
         data = bytearray(good)
         start = int(rng.integers(0, len(data)))
         data[start : start + int(rng.integers(1, 200))] = b"\x00\xff" * 7
         damaged.write_bytes(bytes(data))
         try:
-            read_frf(damaged)
+            read_frf(damaged)  # bytes that no reader looks at may leave it readable
         except ValidationError as exc:
-            assert "damaged.nc" in str(exc)
+            messages.append(str(exc))
+    assert len(messages) > 10
+    assert all("damaged.nc" in message for message in messages)
