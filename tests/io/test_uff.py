@@ -226,3 +226,23 @@ def test_an_frf_with_nan_is_refused_before_writing(tmp_path: Path) -> None:
     with pytest.raises(ValidationError, match=r"frf: the FRF is NaN or infinite at 1 .* 0 Hz"):
         write_uff(tmp_path / "nan.uff", frf=frf)
     assert not (tmp_path / "nan.uff").exists()
+
+
+def test_a_file_of_other_data_sets_names_them(tmp_path: Path) -> None:
+    import pyuff
+
+    units = tmp_path / "units.uff"
+    dset = pyuff.prepare_164(
+        units_code=1,
+        units_description="SI units",
+        temp_mode=1,
+        length=1.0,
+        force=1.0,
+        temp=1.0,
+        temp_offset=273.15,
+    )
+    pyuff.UFF(str(units)).write_sets([dset], mode="overwrite")
+    with pytest.raises(
+        ValidationError, match=r"units\.uff: holds universal-file data sets \[164\]"
+    ):
+        read_uff(units)

@@ -178,15 +178,23 @@ def _read_sets(source: Path) -> list[dict[str, Any]]:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             reader = pyuff.UFF(str(source))
-            found = reader.read_sets()
+            types = sorted({int(t) for t in reader.get_set_types()})
+            found = reader.read_sets() if types else []
     except Exception as exc:  # pyuff raises bare Exceptions on damaged files
         raise ValidationError(
             f"{source.name}: cannot read as a universal file (UFF/UNV): {exc}"
         ) from None
     sets: list[dict[str, Any]] = [found] if isinstance(found, dict) else list(found)
     sets = [s for s in sets if isinstance(s, dict) and "type" in s]
+    if not types:
+        raise ValidationError(
+            f"{source.name}: no complete universal-file data set (blocks between '-1' lines)"
+        )
     if not sets:
-        raise ValidationError(f"{source.name}: no universal-file data sets found")
+        raise ValidationError(
+            f"{source.name}: holds universal-file data sets {types}, none of which pyuff "
+            "reads; expected 58 (functions), 55 (mode shapes), 15 or 2411 (nodes)"
+        )
     return sets
 
 
