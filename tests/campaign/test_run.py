@@ -17,7 +17,7 @@ import xarray as xr
 
 from fusevib.campaign.cases import Case, groups, iter_cases
 from fusevib.campaign.run import CampaignResult, estimated_tasks, run_campaign
-from fusevib.campaign.spec import CampaignSpec
+from fusevib.campaign.spec import AXES, CampaignSpec
 from fusevib.campaign.store import STORE_NAME, open_results
 from fusevib.campaign.task import fit_task, score_task
 from fusevib.core.exceptions import ValidationError
@@ -187,3 +187,40 @@ def test_a_signal_during_a_write_is_delivered_after_it() -> None:
         write()
     assert steps == ["write finished"]
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_fly_only_and_score_campaigns_on_the_cluster(
+    tiny_spec: CampaignSpec, dask_scheduler: str, tmp_path: Path
+) -> None:
+    from threadpoolctl import threadpool_limits
+
+    from fusevib.campaign.spec import parse_campaign
+    from fusevib.campaign.task import fly_task
+
+    from .conftest import write_campaign
+
+    folder = tmp_path / "spec"
+    write_campaign(folder)
+    fitted = fit_task(tiny_spec, groups(tiny_spec)[1].train).predictor  # 3 patches per wing
+    fitted.save(folder / "p.json")
+    head = '[campaign]\nseed = 11\ntask = "%s"\n[aircraft]\nfile = "aircraft.toml"\nn_modes = 6\n'
+    body = "[flight]\nduration_s = 4.0\ndt_s = 0.01\n[sweep]\nseed = [2, 3]\npatches = [3]\n"
+    fly = parse_campaign(head % "fly" + body, base_dir=folder)
+    score = parse_campaign(
+        head % "score" + body + '[predictor]\nfile = "p.json"\n', base_dir=folder
+    )
+    flown = run_campaign(fly, tmp_path / "fly", scheduler=dask_scheduler, figures=False)
+    scored = run_campaign(score, tmp_path / "score", scheduler=dask_scheduler, figures=False)
+    assert (flown.n_submitted, scored.n_submitted) == (2, 2)
+    fly_ds, score_ds = flown.dataset(), scored.dataset()
+    assert np.isnan(fly_ds["fit_percent"].values).all()
+    np.testing.assert_array_equal(fly_ds["rms"].values, score_ds["rms"].values)  # same air
+    case = _case(score, seed=3)
+    with threadpool_limits(limits=1):
+        local = score_task(score, case, fitted)
+        flown_here = fly_task(fly, _case(fly, seed=3))
+    at = dict(zip(AXES, case.index, strict=True))
+    np.testing.assert_array_equal(score_ds["fit_percent"].isel(at).values, local.fit_percent)
+    np.testing.assert_array_equal(fly_ds["rms"].isel(at).values, flown_here.rms)
+    assert [p.name for p in flown.outputs] == ["summary.csv", "summary.md"]
+    assert (tmp_path / "fly" / "summary.csv").read_text().splitlines()[1].startswith("z,rms,")
