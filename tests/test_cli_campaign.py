@@ -90,7 +90,7 @@ def test_mistakes_exit_2_in_one_line_and_write_nothing(
     args: list[str],
     message: str,
 ) -> None:
-    monkeypatch.setattr("fusevib.campaign.run.CONNECT_TIMEOUT_S", 0.5)
+    monkeypatch.setattr("fusevib.campaign.cluster.CONNECT_TIMEOUT_S", 0.5)
     spec = write_campaign(tmp_path / "spec")
     bad = tmp_path / "spec" / "bad.toml"
     bad.write_text("[sweep]\nbad = 1\n")

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from fusevib.campaign.spec import CampaignSpec, read_campaign
+from fusevib.campaign.spec import CampaignSpec
+from fusevib.campaign.spec_file import read_campaign
 
 from . import cluster
 

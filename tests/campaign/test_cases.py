@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from fusevib.campaign.cases import case_seeds, groups, is_training, iter_cases
-from fusevib.campaign.spec import AXES, CampaignSpec, parse_campaign
+from fusevib.campaign.spec import AXES, CampaignSpec
+from fusevib.campaign.spec_file import parse_campaign
 
 from .conftest import AIRCRAFT_TOML, CAMPAIGN_TOML
 

@@ -174,12 +174,12 @@ def test_a_signal_during_a_write_is_delivered_after_it() -> None:
     import os
     import signal
 
-    from fusevib.campaign.run import _held_signals
+    from fusevib.campaign.cluster import held_signals
 
     steps: list[str] = []
 
     def write() -> None:
-        with _held_signals():
+        with held_signals():
             os.kill(os.getpid(), signal.SIGINT)
             steps.append("write finished")  # not interrupted half-way
 
@@ -194,7 +194,7 @@ def test_fly_only_and_score_campaigns_on_the_cluster(
 ) -> None:
     from threadpoolctl import threadpool_limits
 
-    from fusevib.campaign.spec import parse_campaign
+    from fusevib.campaign.spec_file import parse_campaign
     from fusevib.campaign.task import fly_task
 
     from .conftest import write_campaign

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from fusevib.campaign.example import EXAMPLE_TOML, example_campaign
-from fusevib.campaign.spec import CampaignSpec, TaskKind, parse_campaign, read_campaign
+from fusevib.campaign.spec import CampaignSpec, TaskKind
+from fusevib.campaign.spec_file import parse_campaign, read_campaign
 from fusevib.core.exceptions import ValidationError
 from fusevib.io.aircraft_file import default_aircraft
 from fusevib.loads.turbulence import Severity

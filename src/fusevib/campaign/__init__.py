@@ -1,6 +1,6 @@
 """Campaigns: many flights across conditions, layouts and predictor settings, on Dask.
 
-A campaign (CAMPAIGN.toml, :mod:`fusevib.campaign.spec`) sweeps seeds, turbulence severity,
+A campaign (CAMPAIGN.toml, :mod:`fusevib.campaign.spec_file`) sweeps seeds, turbulence severity,
 airspeed, altitude, payload mass, patch layouts and predictor settings; each case is a pure
 task (:mod:`fusevib.campaign.task`) run on a ``dask.distributed`` cluster
 (:mod:`fusevib.campaign.run`), its results written into one xarray Dataset in Zarr
@@ -13,7 +13,8 @@ from typing import Any
 from fusevib.campaign.cases import Case, case_seeds, iter_cases
 from fusevib.campaign.example import EXAMPLE_TOML, example_campaign
 from fusevib.campaign.run import CampaignResult, run_campaign
-from fusevib.campaign.spec import CampaignSpec, TaskKind, parse_campaign, read_campaign
+from fusevib.campaign.spec import CampaignSpec, TaskKind
+from fusevib.campaign.spec_file import parse_campaign, read_campaign
 from fusevib.campaign.store import open_results
 from fusevib.campaign.summary import SummaryRow, summarise
 

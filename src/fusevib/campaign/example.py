@@ -10,7 +10,8 @@ as TOML (``fusevib campaign --write-example FILE``) so that a user can start fro
 
 from __future__ import annotations
 
-from fusevib.campaign.spec import CampaignSpec, parse_campaign
+from fusevib.campaign.spec import CampaignSpec
+from fusevib.campaign.spec_file import parse_campaign
 
 EXAMPLE_TOML = """\
 # fusevib campaign: the built-in example (fusevib campaign --example --out DIR).

@@ -109,7 +109,7 @@ def campaign(
         raise FusevibError("--out: expected the campaign directory")
     from fusevib.campaign.example import example_campaign
     from fusevib.campaign.run import run_campaign
-    from fusevib.campaign.spec import read_campaign
+    from fusevib.campaign.spec_file import read_campaign
 
     if spec_file is not None:
         with file_argument("CAMPAIGN"):
