@@ -78,12 +78,18 @@ def rms(outputs: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean(outputs**2, axis=1))
 
 
-def run_chunk(kernel: ModalRecursion, chunk: int, n_records: int) -> tuple[np.ndarray, float]:
-    """Generate and simulate one chunk: each record's rms and the kernel's own time (s)."""
+def run_chunk(
+    kernel: ModalRecursion, chunk: int, n_records: int
+) -> tuple[np.ndarray, float, float]:
+    """Generate and simulate one chunk: each record's rms, the kernel's time and CPU time (s).
+
+    On a worker BLAS runs in the calling thread (one thread per worker), so the thread's CPU
+    time is the kernel's whole CPU time.
+    """
     u = chunk_inputs(chunk, n_records, kernel.n_inputs)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.thread_time()
     outputs = kernel.run(u)
-    return rms(outputs), time.perf_counter() - start
+    return rms(outputs), time.perf_counter() - start, time.thread_time() - cpu
 
 
 def chunks(n_realisations: int) -> list[tuple[int, int]]:
@@ -115,7 +121,7 @@ def gemm_rate(kernel: ModalRecursion) -> float:
 
 def on_cluster(
     kernel: ModalRecursion, n_realisations: int, n_workers: int
-) -> tuple[float, np.ndarray, float]:
+) -> tuple[float, np.ndarray, float, float]:
     """Wall time (s) of the records on a LocalCluster of ``n_workers`` processes, their rms,
     and the workers' summed kernel time (s)."""
     from dask.distributed import Client, LocalCluster
@@ -134,7 +140,9 @@ def on_cluster(
         ]
         results = client.gather(futures)
         wall = time.perf_counter() - start
-    return wall, np.vstack([r for r, _ in results]), float(sum(t for _, t in results))
+    inside = float(sum(t for _, t, _ in results))
+    cpu = float(sum(c for _, _, c in results))
+    return wall, np.vstack([r for r, _, _ in results]), inside, cpu
 
 
 def part_simulation(n_realisations: int, n_peer: int) -> tuple[list[list[str]], str]:
@@ -155,14 +163,15 @@ def part_simulation(n_realisations: int, n_peer: int) -> tuple[list[list[str]], 
 
     # The kernel in this process, chunk by chunk (generation outside its timer).
     kernel.run(chunk_inputs(10_000, 2, system.n_inputs)[:, :300])  # warm up
-    rms_here, seconds, generate = [], 0.0, 0.0
+    rms_here, seconds, generate, kernel_cpu = [], 0.0, 0.0, 0.0
     for k, n in chunks(n_realisations):
         start = time.perf_counter()
         u = chunk_inputs(k, n, system.n_inputs)
         generate += time.perf_counter() - start
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         y = kernel.run(u)
         seconds += time.perf_counter() - start
+        kernel_cpu += time.process_time() - cpu
         rms_here.append(rms(y))
     reference_rms = np.vstack(rms_here)
 
@@ -189,51 +198,54 @@ def part_simulation(n_realisations: int, n_peer: int) -> tuple[list[list[str]], 
     peer_rows = []
     for name, (run, reference) in peers.items():
         run(u0[0][:200])  # warm up imports and caches
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         outputs = [run(u) for u in u0]
         elapsed = (time.perf_counter() - start) * scale / n_peer
+        peer_cpu = (time.process_time() - cpu) * scale / n_peer
         peak = np.abs(reference).max(axis=(0, 1))
         diff = max(
             float((np.abs(y - r).max(axis=0) / peak).max())
             for y, r in zip(outputs, reference, strict=True)
         )
-        peer_rows.append((name, n_peer, elapsed, diff))
+        peer_rows.append((name, n_peer, elapsed, peer_cpu, diff))
 
     cluster_rows = []
     for workers in (1, 2):
-        wall, rms_cluster, inside = on_cluster(kernel, n_realisations, workers)
+        wall, rms_cluster, inside, cpu = on_cluster(kernel, n_realisations, workers)
         diff = float(np.max(np.abs(rms_cluster - reference_rms) / reference_rms.max(axis=0)))
-        cluster_rows.append(
-            (
-                f"fusevib kernel, LocalCluster of {workers} worker{'s' if workers > 1 else ''}",
-                n_realisations,
-                wall,
-                diff,
-                inside,
-            )
-        )
+        plural = "s" if workers > 1 else ""
+        name = f"fusevib kernel, LocalCluster of {workers} worker{plural}"
+        cluster_rows.append((name, n_realisations, wall, cpu, diff, inside))
 
     table = []
-    header = f"{'method':<48}{'records':>8}{'time (s)':>10}{'ms/record':>11}{'x kernel':>10}{'max diff':>10}"
-    print(header)
+    print(
+        f"{'method':<60}{'records':>8}{'time (s)':>10}{'CPU (s)':>9}{'ms/record':>11}"
+        f"{'x kernel':>10}{'max diff':>10}"
+    )
 
-    def row(name: str, n: int, elapsed: float, diff: float | None) -> None:
+    def row(name: str, n: int, elapsed: float, cpu: float | None, diff: float | None) -> None:
         per = 1e3 * elapsed / scale
-        text = "-" if diff is None else f"{diff:.1e}"
-        print(f"{name:<48}{n:>8}{elapsed:>10.2f}{per:>11.1f}{elapsed / seconds:>10.2f}{text:>10}")
+        diff_text = "-" if diff is None else f"{diff:.1e}"
+        cpu_text = "-" if cpu is None else f"{cpu:.1f}"
+        ratio = elapsed / seconds
+        print(
+            f"{name:<60}{n:>8}{elapsed:>10.2f}{cpu_text:>9}{per:>11.1f}{ratio:>10.2f}"
+            f"{diff_text:>10}"
+        )
         table.append(
-            [name, str(n), f"{elapsed:.2f}", f"{per:.1f}", f"{elapsed / seconds:.2f}", text]
+            [name, str(n), f"{elapsed:.2f}", cpu_text, f"{per:.1f}", f"{ratio:.2f}", diff_text]
         )
 
-    row("fusevib kernel (ModalRecursion), this process", n_realisations, seconds, 0.0)
-    for name, n, wall, diff, _ in cluster_rows:
-        row(name, n, wall, diff)
-    for name, n, elapsed, diff in peer_rows:
-        row(name + f", scaled from {n}", n, elapsed, diff)
+    row("fusevib kernel (ModalRecursion), this process", n_realisations, seconds, kernel_cpu, 0.0)
+    for name, n, wall, cpu, diff, _ in cluster_rows:
+        row(name, n, wall, cpu, diff)
+    for name, n, elapsed, cpu, diff in peer_rows:
+        row(name + f", scaled from {n}", n, elapsed, cpu, diff)
     row(
         f"flop count at the measured GEMM rate ({rate / 1e9:.1f} GFLOP/s)",
         n_realisations,
         limit,
+        None,
         None,
     )
     notes = (
@@ -242,12 +254,14 @@ def part_simulation(n_realisations: int, n_peer: int) -> tuple[list[list[str]], 
         f"({rate / 1e9:.1f} GFLOP/s, BLAS on {2} threads); generating the inputs took "
         f"{generate:.2f} s in this process (outside the kernel's time, inside the cluster "
         f"tasks: the workers' kernel time summed to "
-        + ", ".join(f"{inside:.1f} s ({name[-9:]})" for name, _, _, _, inside in cluster_rows)
+        + ", ".join(f"{inside:.1f} s ({name[-9:]})" for name, *_, inside in cluster_rows)
         + f"). Load average (1 min) {load_before:.1f} before the run and "
         f"{os.getloadavg()[0]:.1f} after it (other jobs shared the 2 cores)"
         + f". Peers timed on {n_peer} records and scaled to {n_realisations}. Max diff: "
         "largest difference from the kernel (for the cluster: of the records' rms; for "
-        "forced_response: from the kernel's FOH run) relative to each output's peak."
+        "forced_response: from the kernel's FOH run) relative to each output's peak. CPU: "
+        "the process's CPU time (both BLAS threads) here, the tasks' thread CPU time summed "
+        "on the cluster (one BLAS thread per worker), scaled like the time for the peers."
     )
     print(notes + "\n")
     return table, notes
@@ -305,6 +319,7 @@ def main() -> None:
                 "method",
                 "records run",
                 "time (s)",
+                "CPU (s)",
                 "per record (ms)",
                 "time / kernel",
                 "max diff / peak",
