@@ -395,10 +395,12 @@ class Flight:
         """Fly through each disturbance from rest: ``[fly(d, seed=s) ...]``, several at once.
 
         Equal to :meth:`fly` for each disturbance to rounding (within 1e-12 of the peak of
-        the channels of the same unit; tests/scenario/test_flight.py), faster: records of equal length and sample time are simulated together by
+        the channels of the same unit, tests/scenario/test_flight.py), and faster: records
+        of equal length and sample time are simulated together by
         :class:`fusevib.analysis.modal_recursion.ModalRecursion` (one exact ZOH
-        discretisation per sample time, kept), :data:`~fusevib.analysis.modal_recursion.RECORDS_PER_PASS`
-        at a time. The memory of all the records is checked before any is flown.
+        discretisation per sample time, kept), up to
+        :data:`~fusevib.analysis.modal_recursion.RECORDS_PER_PASS` at a time. The memory of
+        all the records is checked before any is flown.
 
         Parameters
         ----------
