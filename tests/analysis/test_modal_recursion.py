@@ -153,3 +153,17 @@ def test_errors(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("FUSEVIB_MAX_MEMORY")
     with pytest.raises(ModelError, match="overflows"):
         ModalRecursion.from_continuous(unstable, 0.1).run(np.ones((1, 20000, 1)))
+
+
+def test_records_beyond_one_pass(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Five records in passes of two (the last pass holds one): each from its own state."""
+    import fusevib.analysis.modal_recursion as modal_recursion
+
+    monkeypatch.setattr(modal_recursion, "RECORDS_PER_PASS", 2)
+    rng = np.random.default_rng(16)
+    model = modal_system(rng)
+    u = rng.standard_normal((5, 100, 2))
+    x0 = rng.standard_normal((5, model.n_states))
+    y = ModalRecursion.from_continuous(model, DT_S).run(u, x0)
+    for r in range(5):
+        assert _relative(y[r], _dlsim(model, Hold.ZOH, u[r], x0[r])) < 1e-12
