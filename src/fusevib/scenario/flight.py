@@ -447,11 +447,11 @@ class Flight:
         records: list[FlightRecord | None] = [None] * count
         waiting: dict[tuple[float, int], list[tuple[int, TimeSignals, TimeSignals | None]]] = {}
         for k, disturbance in enumerate(disturbances):
-            given = isinstance(disturbance, TimeSignals)  # it brings its own time
+            own_time = isinstance(disturbance, TimeSignals)  # it brings its own time
             loads, gust = self.loads(
                 disturbance,
-                duration_s=None if given else duration_s,
-                dt=None if given else dt,
+                duration_s=None if own_time else duration_s,
+                dt=None if own_time else dt,
                 seed=seeds[k],
             )
             group = waiting.setdefault((loads.dt, loads.n_samples), [])
