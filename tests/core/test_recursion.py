@@ -110,3 +110,17 @@ def test_propagate_and_outputs_equal_the_loop_with_and_without_a_defective_block
     assert np.allclose(propagate(A, inputs @ G.T, x0), expected, rtol=0, atol=1e-10 * scale)
     y = propagate_outputs(A, inputs, G, C, x0)
     assert np.allclose(y, expected @ C.T, rtol=0, atol=1e-10 * np.abs(expected @ C.T).max())
+
+
+def test_shared_filters_start_from_a_given_state():
+    # A chunk of a long record continues from the state the previous chunk ended in.
+    rng = np.random.default_rng(11)
+    forcing = rng.standard_normal((500, 1, 4))
+    initial = rng.standard_normal((POLES.size, 4)) + 1j * rng.standard_normal((POLES.size, 4))
+    shared = np.repeat(forcing, POLES.size, axis=1)
+    expected = loop(POLES, shared, initial)
+    scale = np.abs(expected).max()
+    for q, (real_part, imag_part) in enumerate(filter_shared_parts(POLES, forcing[:, 0], initial)):
+        assert np.allclose(real_part, expected[:, q].real, rtol=0, atol=1e-12 * scale)
+        assert imag_part is not None  # a complex start makes even a real pole's state complex
+        assert np.allclose(imag_part, expected[:, q].imag, rtol=0, atol=1e-12 * scale)

@@ -53,7 +53,7 @@ def discrete_response(
         the record is too long for it, or the inputs are too large.
     """
     _discrete(model)
-    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs)
+    u_arr = as_signal_array(u, "u", n_channels=model.n_inputs, copy=False)
     start = None if x0 is None else as_vector(x0, "x0", length=model.n_states)
     with np.errstate(over="ignore", invalid="ignore"):
         x = propagate(model.A, u_arr @ model.B.T, start)

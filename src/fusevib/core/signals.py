@@ -45,7 +45,10 @@ class TimeSignals:
     def __post_init__(self) -> None:
         """Check ``time`` (increasing, one per row of ``values``); store the arrays, default names and units."""
         time = as_vector(self.time, "time")
-        values = as_signal_array(self.values, "values")
+        # A read-only float64 array (as the file readers hand over) is kept without a copy.
+        given = self.values
+        private = isinstance(given, np.ndarray) and given.dtype == np.float64
+        values = as_signal_array(given, "values", copy=not (private and not given.flags.writeable))
         if values.shape[0] != time.shape[0]:
             raise ValidationError(
                 f"values: expected {time.shape[0]} samples (rows) to match time, "

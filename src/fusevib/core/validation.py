@@ -138,13 +138,18 @@ def as_vector(
     return readonly(array)
 
 
-def as_signal_array(value: Any, name: str, *, n_channels: int | None = None) -> FloatArray:
+def as_signal_array(
+    value: Any, name: str, *, n_channels: int | None = None, copy: bool = True
+) -> FloatArray:
     """Convert a signal to a read-only ``(n_samples, n_channels)`` float array.
 
     A 1-D array is taken as one channel. Time runs along the first axis, everywhere in fusevib.
+    The array is a copy, unless ``copy=False`` and ``value`` is already a float64 array: then
+    it is a read-only view (for a function that only reads it, so that a long record is not
+    duplicated).
     """
     try:
-        array = np.array(value, dtype=np.float64)
+        array = np.array(value, dtype=np.float64) if copy else np.asarray(value, np.float64)
     except (TypeError, ValueError) as exc:
         raise ValidationError(
             f"{name}: expected a real numeric array, got {type(value).__name__}"

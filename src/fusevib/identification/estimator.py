@@ -21,10 +21,11 @@ from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_count, as_enum, as_scalar
 from fusevib.identification.experiments import Experiments, as_experiments
+from fusevib.identification.hankel import GramBank
 from fusevib.identification.initial_state import estimate_initial_state
 from fusevib.identification.metrics import fit_percent
-from fusevib.identification.projection import Projection, project
-from fusevib.identification.simulation import discrete_response
+from fusevib.identification.projection import Projection, gram_bank, project
+from fusevib.identification.simulation import chunked_outputs, discrete_response
 from fusevib.identification.subspace import (
     StabilityWarning,
     SubspaceEstimate,
@@ -219,10 +220,15 @@ class SubspaceID(BaseEstimator):
         validation: dict[int, float] | None = None
         held_out: dict[bool, float] = {}
         if len(choices) > 1 or (automatic and criterion is OrderCriterion.VALIDATION):
+            split = _split(data)  # one training part and one pass over it for every choice
+            bank = gram_bank(split[0], past, future)
             per_choice = {
-                d: self._held_out_choice(data, method, past, future, largest, order, criterion, d)
+                d: self._held_out_choice(
+                    split, bank, method, past, future, largest, order, criterion, d
+                )
                 for d in choices
             }
+            del bank
             held_out = {d: fits[chosen] for d, (chosen, fits) in per_choice.items()}
             feedthrough = max(choices, key=lambda d: (held_out[d], not d))  # ties: no D
             if automatic and criterion is OrderCriterion.VALIDATION:
@@ -285,11 +291,12 @@ class SubspaceID(BaseEstimator):
             },
         }
         _warn_if_unstable(self.model_, self.stable)
-        u0 = data.u[0] * data.u_scale
-        y0 = data.y[0] * data.y_scale
-        y_hat, _ = discrete_response(self.model_, u0, estimate.x0[0])
+        # The fit of each output does not depend on its scale: the scaled model on the scaled
+        # data (the same states) gives it without a physical copy of the record.
+        scaled = StateSpaceModel(estimate.A, estimate.B, estimate.C, estimate.D, dt=step)
+        y_hat = chunked_outputs(scaled, data.u[0], estimate.x0[0])
         self.fit_percent_ = dict(
-            zip(self.model_.output_names, map(float, fit_percent(y0, y_hat)), strict=True)
+            zip(self.model_.output_names, map(float, fit_percent(data.y[0], y_hat)), strict=True)
         )
         return self
 
@@ -301,6 +308,7 @@ class SubspaceID(BaseEstimator):
         future: int | None,
         largest: int,
         feedthrough: bool | None = None,
+        bank: GramBank | None = None,
     ) -> Projection:
         return project(
             data,
@@ -310,6 +318,7 @@ class SubspaceID(BaseEstimator):
             max_order=largest,
             feedthrough=self.feedthrough_ if feedthrough is None else feedthrough,
             given_order=None if self.order == "auto" else largest,
+            bank=bank,
         )
 
     def _realise(self, data: Experiments, projection: Projection, order: int) -> SubspaceEstimate:
@@ -325,7 +334,8 @@ class SubspaceID(BaseEstimator):
 
     def _held_out_choice(
         self,
-        data: Experiments,
+        split: tuple[Experiments, FloatArray, FloatArray],
+        bank: GramBank,
         method: SubspaceMethod,
         past: int | None,
         future: int | None,
@@ -341,8 +351,8 @@ class SubspaceID(BaseEstimator):
         tried; an automatic one is the smallest within ``VALIDATION_TOLERANCE_PERCENT`` of
         the best (``OrderCriterion.VALIDATION``) or the singular-value order.
         """
-        train, held_u, held_y = _split(data)
-        projection = self._project(train, method, past, future, largest, feedthrough)
+        train, held_u, held_y = split
+        projection = self._project(train, method, past, future, largest, feedthrough, bank)
         fits: dict[int, float] = {}
 
         def evaluate(candidate: int) -> None:
@@ -376,7 +386,7 @@ class SubspaceID(BaseEstimator):
             chosen = order or order_from_singular_values(
                 projection.canonical_correlations,
                 projection.n_columns,
-                projection.past * (data.n_inputs + data.n_outputs),
+                projection.past * (train.n_inputs + train.n_outputs),
                 capped,
             )
             evaluate(chosen)
@@ -457,12 +467,10 @@ def _warn_if_unstable(model: StateSpaceModel, reflected: bool) -> None:
 def _split(data: Experiments) -> tuple[Experiments, FloatArray, FloatArray]:
     """Training part and held-out record (the last experiment, or the last quarter of one)."""
     if data.n_experiments > 1:
-        train = Experiments(data.u[:-1], data.y[:-1], data.u_scale, data.y_scale)
-        return train, data.u[-1], data.y[-1]
+        return data.part(slice(None, -1)), data.u[-1], data.y[-1]
     n = data.n_samples[0]
     cut = round(n * (1.0 - HOLDOUT_FRACTION))
-    train = Experiments((data.u[0][:cut],), (data.y[0][:cut],), data.u_scale, data.y_scale)
-    return train, data.u[0][cut:], data.y[0][cut:]
+    return data.part(slice(None), slice(None, cut)), data.u[0][cut:], data.y[0][cut:]
 
 
 def _physical_model(

@@ -27,12 +27,27 @@ class Experiments:
         Inputs and outputs divided by ``u_scale`` and ``y_scale``.
     u_scale, y_scale : ndarray, shapes (n_inputs,) and (n_outputs,)
         Root-mean-square of each channel over all experiments (in its physical unit).
+    z : tuple of ndarray, each (n_samples_e, n_inputs + n_outputs), optional
+        ``[u, y]`` of each experiment, when ``u`` and ``y`` are views of its columns (as
+        :func:`as_experiments` makes them): the stacked signals then exist once in memory.
     """
 
     u: tuple[FloatArray, ...]
     y: tuple[FloatArray, ...]
     u_scale: FloatArray
     y_scale: FloatArray
+    z: tuple[FloatArray, ...] = ()
+
+    def part(self, experiments: slice, samples: slice = slice(None)) -> Experiments:
+        """Return some experiments, or some samples of them (views, no copy), with the same scales."""
+        z = tuple(zi[samples] for zi in self.z[experiments])
+        return Experiments(
+            tuple(ui[samples] for ui in self.u[experiments]),
+            tuple(yi[samples] for yi in self.y[experiments]),
+            self.u_scale,
+            self.y_scale,
+            z,
+        )
 
     @property
     def n_inputs(self) -> int:
@@ -56,6 +71,8 @@ class Experiments:
 
     def scaled_z(self, index: int) -> FloatArray:
         """``[u, y]`` of one experiment, shape (n_samples, n_inputs + n_outputs)."""
+        if self.z:
+            return self.z[index]
         return np.hstack([self.u[index], self.y[index]])
 
 
@@ -91,16 +108,19 @@ def as_experiments(
         raise ValidationError(
             f"y: expected {len(u_list)} experiments like u, got {len(y_list)} experiments"
         )
+    # Views where the data already are float64 arrays: only the scaled copy below is made.
     us = [
-        as_signal_array(ui, "u" if len(u_list) == 1 else f"u[{e}]") for e, ui in enumerate(u_list)
+        as_signal_array(ui, "u" if len(u_list) == 1 else f"u[{e}]", copy=False)
+        for e, ui in enumerate(u_list)
     ]
     m = us[0].shape[1]
-    us = [as_signal_array(ui, f"u[{e}]", n_channels=m) for e, ui in enumerate(us)]
+    us = [as_signal_array(ui, f"u[{e}]", n_channels=m, copy=False) for e, ui in enumerate(us)]
     ys = [
-        as_signal_array(yi, "y" if len(y_list) == 1 else f"y[{e}]") for e, yi in enumerate(y_list)
+        as_signal_array(yi, "y" if len(y_list) == 1 else f"y[{e}]", copy=False)
+        for e, yi in enumerate(y_list)
     ]
     p = ys[0].shape[1]
-    ys = [as_signal_array(yi, f"y[{e}]", n_channels=p) for e, yi in enumerate(ys)]
+    ys = [as_signal_array(yi, f"y[{e}]", n_channels=p, copy=False) for e, yi in enumerate(ys)]
     for e, (ui, yi) in enumerate(zip(us, ys, strict=True)):
         if ui.shape[0] != yi.shape[0]:
             label = "" if len(us) == 1 else f" in experiment {e}"
@@ -113,17 +133,26 @@ def as_experiments(
         raise ValidationError("y: expected at least one output channel, got 0")
     u_scale = _rms(us, "u", input_names)
     y_scale = _rms(ys, "y", output_names)
+    z = []
+    for ui, yi in zip(us, ys, strict=True):  # one scaled copy of each record, [u, y]
+        zi = np.empty((ui.shape[0], m + p))
+        np.divide(ui, u_scale, out=zi[:, :m])
+        np.divide(yi, y_scale, out=zi[:, m:])
+        zi.setflags(write=False)
+        z.append(zi)
     return Experiments(
-        u=tuple(ui / u_scale for ui in us),
-        y=tuple(yi / y_scale for yi in ys),
+        u=tuple(zi[:, :m] for zi in z),
+        y=tuple(zi[:, m:] for zi in z),
         u_scale=u_scale,
         y_scale=y_scale,
+        z=tuple(z),
     )
 
 
 def _rms(records: list[FloatArray], name: str, names: Sequence[str]) -> FloatArray:
-    stacked = np.vstack(records)
-    rms = np.sqrt(np.mean(stacked**2, axis=0))
+    # Record by record, without a stacked or squared copy of the data.
+    total = sum(np.einsum("ij,ij->j", r, r) for r in records)
+    rms = np.sqrt(np.asarray(total, dtype=float) / sum(r.shape[0] for r in records))
     # A channel is "zero" when its RMS is zero or vanishingly small next to the largest.
     dead = np.flatnonzero(rms <= 1e-300)
     if dead.size:

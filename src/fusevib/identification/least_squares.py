@@ -114,17 +114,14 @@ class ModalFilters:
         distinct = ~self.imaginary  # one filter per real pole and per complex pair
         lam = self.poles[distinct].astype(complex)
         after = np.empty((lam.size, u.shape[1]), dtype=complex)
-        powers = lam[None, :] ** np.arange(u.shape[0])[:, None] if carry is not None else None
         slot = 0
-        for q, (real_part, imag_part) in enumerate(filter_shared_parts(lam, u)):
-            local = real_part if imag_part is None else real_part + 1j * imag_part
-            if carry is not None and powers is not None:
-                local = local + powers[:, q, None] * carry[q][None, :]
-            after[q] = lam[q] * local[-1] + u[-1]
-            out[:, slot] = local.real
+        for q, (real_part, imag_part) in enumerate(filter_shared_parts(lam, u, carry)):
+            last = real_part[-1] + (0.0 if imag_part is None else 1j * imag_part[-1])
+            after[q] = lam[q] * last + u[-1]
+            out[:, slot] = real_part
             slot += 1
-            if imag_part is not None:
-                out[:, slot] = local.imag
+            if slot < self.imaginary.size and self.imaginary[slot]:  # the pair's Im signal
+                out[:, slot] = 0.0 if imag_part is None else imag_part
                 slot += 1
         return after
 
@@ -142,7 +139,7 @@ class ModalFilters:
 #: Memory (bytes) of the filtered-signal array per chunk of a record: a long record is
 #: filtered and accumulated into the normal equations a chunk at a time, so memory does not
 #: grow with its length.
-CHUNK_BYTES = 256 * 2**20
+CHUNK_BYTES = 64 * 2**20
 #: The fewest samples per chunk.
 MIN_CHUNK_SAMPLES = 4096
 

@@ -258,6 +258,30 @@ def _split_blocks(L: FloatArray, rf: int, rp: int, rpu: int) -> _Blocks:
     return _Blocks(projected, residual, state_map, input_rank, past_rank, past_input_rank)
 
 
+def gram_bank(data: Experiments, past: int | None, future: int | None) -> GramBank:
+    """Build the Grams :func:`project` starts from, for ``data`` and these horizons.
+
+    Parameters
+    ----------
+    data : Experiments
+        Scaled records.
+    past, future : int or None
+        Horizons as given to :func:`project` (``None``: automatic).
+
+    Returns
+    -------
+    GramBank
+    """
+    records = [data.scaled_z(e) for e in range(data.n_experiments)]
+    if past is None or future is None:
+        blocks = min(2 * _auto_cap(data), max(data.n_samples))
+    else:
+        check_enough_samples(data, past, future)
+        blocks = past + future
+    check_gram_memory(blocks, data.n_inputs + data.n_outputs)
+    return GramBank(records, blocks)
+
+
 def project(
     data: Experiments,
     *,
@@ -267,6 +291,7 @@ def project(
     max_order: int,
     feedthrough: bool,
     given_order: int | None = None,
+    bank: GramBank | None = None,
 ) -> Projection:
     """Run steps 1-2 of the algorithm: horizons, LQ factor, weighted SVD.
 
@@ -284,6 +309,9 @@ def project(
         The model has a direct term (used by the automatic horizon).
     given_order : int, optional
         An order the user chose; an automatic past horizon is made long enough to hold it.
+    bank : GramBank, optional
+        The Grams of ``data`` from :func:`gram_bank` with the same horizons, to share one pass
+        over a long record between several projections of it (built here otherwise).
 
     Returns
     -------
@@ -296,8 +324,9 @@ def project(
     automatic = past is None and future is None
     if past is None or future is None:
         cap = _auto_cap(data)
-        check_gram_memory(min(2 * cap, longest), m + p)
-        bank = GramBank(records, min(2 * cap, longest))
+        if bank is None or bank.max_blocks < min(2 * cap, longest):
+            check_gram_memory(min(2 * cap, longest), m + p)
+            bank = GramBank(records, min(2 * cap, longest))
         auto_past, auto_future, arx_aic = choose_horizon(
             data, max_order, feedthrough=feedthrough, bank=bank, given_order=given_order
         )
@@ -305,8 +334,9 @@ def project(
         future = auto_future if future is None else future
     else:
         check_enough_samples(data, past, future)
-        check_gram_memory(past + future, m + p)
-        bank = GramBank(records, past + future)
+        if bank is None or bank.max_blocks < past + future:
+            check_gram_memory(past + future, m + p)
+            bank = GramBank(records, past + future)
     if future * p <= max_order:
         raise ValidationError(
             f"horizon: expected future * n_outputs > order ({max_order}), got future={future} "

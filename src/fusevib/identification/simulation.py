@@ -18,7 +18,39 @@ from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 
-__all__ = ["discrete_response", "io_arrays", "predict_model"]
+__all__ = ["chunked_outputs", "discrete_response", "io_arrays", "predict_model"]
+
+#: Samples per piece of :func:`chunked_outputs`.
+OUTPUT_CHUNK = 2**16
+
+
+def chunked_outputs(model: StateSpaceModel, u: FloatArray, x0: FloatArray | None) -> FloatArray:
+    """Simulate the outputs of a long record a piece at a time (the state carried across).
+
+    :func:`discrete_response` of the whole record holds several state-sized temporaries
+    (modal, complex) for every sample at once; here only one piece's are alive, so memory is
+    that of ``u`` and the outputs.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Discrete-time model.
+    u : ndarray, shape (n_samples, n_inputs)
+        Inputs.
+    x0 : ndarray, shape (n_states,), optional
+        Initial state; zero by default.
+
+    Returns
+    -------
+    ndarray, shape (n_samples, n_outputs)
+    """
+    y = np.empty((u.shape[0], model.n_outputs))
+    state = x0
+    for start in range(0, u.shape[0], OUTPUT_CHUNK):
+        piece = u[start : start + OUTPUT_CHUNK]
+        y[start : start + piece.shape[0]], x = discrete_response(model, piece, state)
+        state = model.A @ x[-1] + model.B @ piece[-1]
+    return y
 
 
 def io_arrays(

@@ -51,6 +51,10 @@ def columns(signals: TimeSignals, names: Sequence[str], label: str, source: str)
             f"{label}: unknown column {missing[0]!r} in {source}; "
             f"its columns are: {', '.join(signals.names)}"
         )
+    idx = [signals.names.index(name) for name in names]
+    if idx and idx == list(range(idx[0], idx[0] + len(idx))):  # consecutive: a read-only view
+        view: FloatArray = signals.values[:, idx[0] : idx[0] + len(idx)]
+        return view
     return signals.select(names).values
 
 

@@ -564,4 +564,5 @@ def _assemble(
                 f"{where(worst + 1)} is {steps[worst]:.6g} s, the mean step is {dt:.6g} s"
             )
         time = time[0] + dt * np.arange(time.size)
+    values.setflags(write=False)  # this reader's own array: TimeSignals keeps it, no copy
     return TimeSignals(time=time, values=values, names=tuple(names), units=tuple(units))
