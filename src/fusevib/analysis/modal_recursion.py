@@ -129,8 +129,9 @@ def _padded(matrix: FloatArray, axis: int) -> FloatArray:
 
 @dataclass(frozen=True, eq=False)
 class ModalRecursion:
-    """``x[k+1] = Phi x[k] + g[k]``, ``y = C x + D u`` with block-diagonal ``Phi``, for many records.
+    """A block-diagonal modal recursion run over many records at once (the campaign kernel).
 
+    ``x[k+1] = Phi x[k] + g[k]``, ``y = C x + D u``, ``Phi`` block-diagonal in 2 x 2 blocks.
     Build it with :meth:`from_continuous` (exact ZOH or FOH discretisation, block by block)
     or :meth:`from_discrete`, then :meth:`run` stacks of records. See the module docstring
     for the method and its cost.

@@ -252,7 +252,7 @@ def greedy_placement(
 
 
 def uniform_layout(n_candidates: int, k: int) -> tuple[int, ...]:
-    """``k`` candidates evenly spread over ``0 .. n_candidates - 1`` (the layout to beat).
+    """Spread k candidates evenly over the candidate set: the uniform layout to beat.
 
     Parameters
     ----------
