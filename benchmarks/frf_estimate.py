@@ -3,7 +3,7 @@
 Cases:
 
 1. **impact**: pyFRF's showcase, five measured hammer hits (25.6 kHz, 1 s each, vendored in
-   ``tests/data/gvt/impact_hits.npz``), force window 0.01, exponential window 0.01, H1 and
+   ``src/fusevib/report/data/gvt/impact_hits.npz``), force window 0.01, exponential window 0.01, H1 and
    coherence from 5 linear averages;
 2. **random MIMO**: 3 uncorrelated random forces and 12 responses of a random lightly damped
    system, 2**17 samples at 1 kHz, Hann-windowed Welch segments of 2048 samples, 50 % overlap
@@ -36,8 +36,9 @@ import numpy as np
 
 from fusevib.gvt.frf_estimate import estimate_frf
 from fusevib.gvt.windows import Window, WindowKind
+from fusevib.report.gvt import GVT_DATA
 
-HITS = Path(__file__).resolve().parent.parent / "tests" / "data" / "gvt" / "impact_hits.npz"
+HITS = GVT_DATA / "impact_hits.npz"
 
 
 def best_time(function: Callable[[], object], repeat: int) -> float:

@@ -1,6 +1,6 @@
 """Modal-parameter benchmark: the measured beam by pLSCF, the subspace route and sdypy-EMA.
 
-Data: ``tests/data/gvt/beam_frf.uff`` (pyuff's measured beam accelerances: response node 1,
+Data: ``src/fusevib/report/data/gvt/beam_frf.uff`` (pyuff's measured beam accelerances: response node 1,
 roving hammer at nodes 1-3, 0-1000 Hz in 1 Hz steps). Band 10-1000 Hz for every method.
 
 * fusevib pLSCF: ``extract_modes(frf, method=ModalMethod.LSCF, fmin_hz=10)`` with its
@@ -46,11 +46,12 @@ from fusevib.analysis.frequency import FrfQuantity
 from fusevib.gvt.extraction import ModalMethod, extract_modes
 from fusevib.gvt.modeset import mac
 from fusevib.io.frf_file import read_frf
+from fusevib.report.gvt import GVT_DATA
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _record import record
 
-BEAM = Path(__file__).resolve().parent.parent / "tests" / "data" / "gvt" / "beam_frf.uff"
+BEAM = GVT_DATA / "beam_frf.uff"
 FMIN_HZ, FMAX_HZ = 10.0, 1000.0
 SDYPY_ORDER = 60
 

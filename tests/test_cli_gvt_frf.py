@@ -16,8 +16,9 @@ from fusevib.io.frf_file import read_frf
 from fusevib.io.models import read_model
 from fusevib.io.tables import write_columns_csv
 from fusevib.io.uff import read_uff, write_uff
+from fusevib.report.gvt import GVT_DATA
 
-DATA = Path(__file__).resolve().parent / "data" / "gvt"
+DATA = GVT_DATA
 BEAM = DATA / "beam_frf.uff"
 M = np.diag([2.0, 1.0])  # kg
 K = np.array([[6000.0, -2000.0], [-2000.0, 2000.0]])  # N/m

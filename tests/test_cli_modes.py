@@ -12,8 +12,9 @@ import scipy.signal
 
 from fusevib.analysis.frequency import FrequencyResponse
 from fusevib.cli import main
+from fusevib.report.gvt import GVT_DATA
 
-BEAM = Path(__file__).resolve().parent / "data" / "gvt" / "beam_frf.uff"
+BEAM = GVT_DATA / "beam_frf.uff"
 
 
 def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:

@@ -42,8 +42,15 @@ if TYPE_CHECKING:
         frf_state_space,
     )
     from fusevib.analysis.modal import ModalResult, modal_analysis
+    from fusevib.analysis.modal_recursion import ModalRecursion
     from fusevib.analysis.state_space import ResponseQuantity, structural_state_space
-    from fusevib.analysis.transient import Hold, SimulationResult, discretize, simulate
+    from fusevib.analysis.transient import (
+        Hold,
+        SimulationResult,
+        discretize,
+        simulate,
+        simulate_many,
+    )
     from fusevib.core.base import clone
     from fusevib.core.exceptions import (
         DimensionError,
@@ -56,6 +63,14 @@ if TYPE_CHECKING:
     from fusevib.core.signals import TimeSignals
     from fusevib.core.statespace import StateSpaceModel
     from fusevib.core.structural import StructuralModel
+    from fusevib.gvt.extraction import ModalExtraction, ModalMethod, extract_modes
+    from fusevib.gvt.fe_modes import SensorGeometry, fe_modes, simulate_gvt, wing_sensor_geometry
+    from fusevib.gvt.frf_estimate import EstimatedFrf, FrfEstimator, estimate_frf
+    from fusevib.gvt.modeset import ModeSet, mac
+    from fusevib.gvt.pairing import ModePairing, pair_modes
+    from fusevib.gvt.stabilisation import StabilisationDiagram, plot_stabilisation
+    from fusevib.gvt.updating import IdentifiabilityError, UpdateResult, update_model
+    from fusevib.gvt.windows import Window, WindowKind
     from fusevib.identification.conversion import ContinuousMethod, modal_parameters, to_continuous
     from fusevib.identification.estimator import OrderCriterion, OrderLimitWarning, SubspaceID
     from fusevib.identification.frequency import identify_frf
@@ -64,9 +79,11 @@ if TYPE_CHECKING:
     from fusevib.identification.subspace import StabilityWarning, SubspaceMethod
     from fusevib.io.aircraft_file import default_aircraft, read_aircraft
     from fusevib.io.data import read_signals
+    from fusevib.io.frf_file import read_frf, write_frf_netcdf
     from fusevib.io.layout_file import read_layout
     from fusevib.io.models import StoredModel, read_model, write_model
     from fusevib.io.tables import write_signals_csv
+    from fusevib.io.uff import UffData, read_uff, write_uff
     from fusevib.loads.disturbance import DiscreteGust, Turbulence
     from fusevib.loads.gusts import GustDirection
     from fusevib.loads.turbulence import Severity, Specification, SpectrumModel
@@ -76,6 +93,14 @@ if TYPE_CHECKING:
     from fusevib.scenario.record import FlightRecord, read_flight
     from fusevib.sensing.electronics import MeasurementChain
     from fusevib.sensing.piezo import PatchLayout
+    from fusevib.sensing.placement import (
+        Placement,
+        PlacementMethod,
+        greedy_placement,
+        held_out_fit,
+        qr_placement,
+        uniform_layout,
+    )
     from fusevib.sensing.reconstruction import Boundary, reconstruct
     from fusevib.structure.aircraft import (
         AircraftConfig,
@@ -138,6 +163,8 @@ _HOMES: dict[str, str] = {
     "static_response": "analysis.aircraft_response",
     "ResponseQuantity": "analysis.state_space",
     "simulate": "analysis.transient",
+    "simulate_many": "analysis.transient",
+    "ModalRecursion": "analysis.modal_recursion",
     "SimulationResult": "analysis.transient",
     "discretize": "analysis.transient",
     "Hold": "analysis.transient",
@@ -153,6 +180,12 @@ _HOMES: dict[str, str] = {
     "DEFAULT_CHAIN": "scenario.flight",
     "reconstruct": "sensing.reconstruction",
     "Boundary": "sensing.reconstruction",
+    "qr_placement": "sensing.placement",
+    "greedy_placement": "sensing.placement",
+    "held_out_fit": "sensing.placement",
+    "uniform_layout": "sensing.placement",
+    "Placement": "sensing.placement",
+    "PlacementMethod": "sensing.placement",
     # identification
     "SubspaceID": "identification.estimator",
     "SubspaceMethod": "identification.subspace",
@@ -169,6 +202,27 @@ _HOMES: dict[str, str] = {
     "FuselagePredictor": "prediction.predictor",
     "default_estimator": "prediction.predictor",
     "clone": "core.base",
+    # ground vibration tests
+    "estimate_frf": "gvt.frf_estimate",
+    "EstimatedFrf": "gvt.frf_estimate",
+    "FrfEstimator": "gvt.frf_estimate",
+    "Window": "gvt.windows",
+    "WindowKind": "gvt.windows",
+    "ModeSet": "gvt.modeset",
+    "mac": "gvt.modeset",
+    "extract_modes": "gvt.extraction",
+    "ModalMethod": "gvt.extraction",
+    "ModalExtraction": "gvt.extraction",
+    "StabilisationDiagram": "gvt.stabilisation",
+    "plot_stabilisation": "gvt.stabilisation",
+    "fe_modes": "gvt.fe_modes",
+    "SensorGeometry": "gvt.fe_modes",
+    "wing_sensor_geometry": "gvt.fe_modes",
+    "simulate_gvt": "gvt.fe_modes",
+    "pair_modes": "gvt.pairing",
+    "ModePairing": "gvt.pairing",
+    "update_model": "gvt.updating",
+    "UpdateResult": "gvt.updating",
     # data and files
     "TimeSignals": "core.signals",
     "StateSpaceModel": "core.statespace",
@@ -178,6 +232,11 @@ _HOMES: dict[str, str] = {
     "read_model": "io.models",
     "write_model": "io.models",
     "StoredModel": "io.models",
+    "read_uff": "io.uff",
+    "write_uff": "io.uff",
+    "UffData": "io.uff",
+    "read_frf": "io.frf_file",
+    "write_frf_netcdf": "io.frf_file",
     # errors and warnings
     "FusevibError": "core.exceptions",
     "ValidationError": "core.exceptions",
@@ -186,6 +245,7 @@ _HOMES: dict[str, str] = {
     "NotFittedError": "core.exceptions",
     "StabilityWarning": "identification.subspace",
     "OrderLimitWarning": "identification.estimator",
+    "IdentifiabilityError": "gvt.updating",
 }
 
 __all__ = ["__version__", *_HOMES]

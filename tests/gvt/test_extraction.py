@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import scipy.linalg
@@ -13,8 +11,9 @@ from fusevib.analysis.frequency import FrequencyResponse, FrfQuantity
 from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.gvt.extraction import ModalMethod, extract_modes, infer_quantity
 from fusevib.gvt.modeset import mac
+from fusevib.report.gvt import GVT_DATA
 
-BEAM = Path(__file__).resolve().parents[1] / "data" / "gvt" / "beam_frf.uff"
+BEAM = GVT_DATA / "beam_frf.uff"
 
 # Four masses in a chain, proportional damping C = a M + b K (so real mode shapes).
 M = np.diag([2.0, 1.5, 1.0, 1.2])

@@ -10,20 +10,19 @@ standard deviation of its phase (rad) is the same number, so ``E|H1 - H|^2 / |H|
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from fusevib.core.exceptions import ValidationError
 from fusevib.gvt.frf_estimate import FrfEstimator, estimate_frf
 from fusevib.gvt.windows import Window
+from fusevib.report.gvt import GVT_DATA
 
 M = np.diag([2.0, 1.0])  # kg
 K = np.array([[6000.0, -2000.0], [-2000.0, 2000.0]])  # N/m
 C = 0.002 * K + 1.0 * M  # N s/m, Rayleigh: zeta = 0.071 and 0.047
 DT = 0.01  # s
-HITS = Path(__file__).resolve().parents[1] / "data" / "gvt" / "impact_hits.npz"
+HITS = GVT_DATA / "impact_hits.npz"
 
 
 def exact_frf(frequencies_hz: np.ndarray) -> np.ndarray:

@@ -13,8 +13,9 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.gvt.modeset import ModeSet
 from fusevib.io.frf_file import read_frf, write_frf_netcdf
 from fusevib.io.uff import write_uff
+from fusevib.report.gvt import GVT_DATA
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "gvt"
+DATA = GVT_DATA
 
 
 def _frf(rng: np.random.Generator) -> FrequencyResponse:

@@ -12,8 +12,9 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.core.signals import TimeSignals
 from fusevib.gvt.modeset import ModeSet
 from fusevib.io.uff import UffFunctionType, read_uff, write_uff
+from fusevib.report.gvt import GVT_DATA
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "gvt"
+DATA = GVT_DATA
 BEAM = DATA / "beam_frf.uff"
 #: Data set 55 writes ``%13.5e``: 6 significant digits, a rounding error of 5e-6 relative.
 UFF55_RTOL = 5e-6

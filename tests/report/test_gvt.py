@@ -10,9 +10,9 @@ import scipy.signal
 
 from fusevib.io.frf_file import read_frf
 from fusevib.report.chapter_result import ChapterResult
-from fusevib.report.gvt import GOOD_COHERENCE, notes, run_gvt
+from fusevib.report.gvt import GOOD_COHERENCE, GVT_DATA, notes, run_gvt
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "gvt"
+DATA = GVT_DATA
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,9 @@ write the same bytes:
   0 to 0.9 s);
 - ``forces.csv``: seeded white-noise forces (N) at the default aircraft's ten load points,
   columns ``time`` then ``F_R<k>``, ``F_L<k>``, :data:`FORCES_DURATION_S` long every
-  :data:`FORCES_DT_S`.
+  :data:`FORCES_DT_S`;
+- ``beam_frf.uff``: not generated but measured: pyuff's beam accelerances (UFF 58, one response
+  point, three hammer points, 0-1000 Hz), the copy fusevib ships in :data:`BEAM_FRF`.
 
 The model files the examples use (``model.json``, ``predictor.json``, ``p.json``) and the
 flight record ``flight.nc`` are what the examples' own ``identify``, ``predictor fit`` and
@@ -69,7 +71,11 @@ EXAMPLE_FILES: tuple[str, ...] = (
     "layout.toml",
     "voltages.csv",
     "forces.csv",
+    "beam_frf.uff",
 )
+#: The measured beam FRFs shipped with fusevib (``fusevib/report/data/gvt``, MIT, see its
+#: ``SOURCE.txt``).
+BEAM_FRF = Path(__file__).resolve().parents[1] / "report" / "data" / "gvt" / "beam_frf.uff"
 LUMPED_COLUMNS = ("time", "F1", "F3", "s1", "s2", "z")
 
 
@@ -242,6 +248,7 @@ def _contents(seed: int) -> dict[str, Callable[[], str]]:
             wing.semi_span, thickness, wing.section.EI_flap
         ),
         "forces.csv": forces,
+        "beam_frf.uff": lambda: BEAM_FRF.read_text(encoding="ascii"),
     }
 
 

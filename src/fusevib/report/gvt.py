@@ -39,6 +39,10 @@ from fusevib.report.chapter_result import ChapterResult
 from fusevib.structure.aircraft import AircraftConfig
 
 #: The virtual test's "true" aircraft: each parameter's factor on the nominal value.
+#: Measured data shipped with fusevib (see its ``SOURCE.txt``: pyFRF's hammer hits and pyuff's
+#: beam FRFs, both MIT-licensed).
+GVT_DATA = Path(__file__).resolve().parent / "data" / "gvt"
+
 PERTURBATION = {
     "wing.section.EI_flap": 1.2,
     "wing.section.GJ": 0.8,
@@ -68,8 +72,8 @@ def nominal_aircraft(n_elements: int) -> AircraftConfig:
 def run_gvt(
     figures_dir: Path,
     *,
-    hits_path: Path,
-    beam_path: Path,
+    hits_path: Path | None = None,
+    beam_path: Path | None = None,
     quick: bool = False,
     progress: Callable[[str], None] = lambda _: None,
 ) -> ChapterResult:
@@ -79,10 +83,12 @@ def run_gvt(
     ----------
     figures_dir : Path
         Where the figures (PNG) go.
-    hits_path : Path
-        ``impact_hits.npz``: arrays ``force`` and ``response`` (n_hits, n_samples), ``dt_s``.
-    beam_path : Path
-        ``beam_frf.uff``: the measured beam's FRFs (UFF 58).
+    hits_path : Path, optional
+        ``impact_hits.npz``: arrays ``force`` and ``response`` (n_hits, n_samples), ``dt_s``;
+        by default pyFRF's five measured hits, shipped in :data:`GVT_DATA`.
+    beam_path : Path, optional
+        ``beam_frf.uff``: the measured beam's FRFs (UFF 58); by default pyuff's, in
+        :data:`GVT_DATA`.
     quick : bool, default False
         A 6-element wing (30 otherwise) for the updating.
     progress : callable, optional
@@ -92,6 +98,8 @@ def run_gvt(
     -------
     ChapterResult
     """
+    hits_path = GVT_DATA / "impact_hits.npz" if hits_path is None else hits_path
+    beam_path = GVT_DATA / "beam_frf.uff" if beam_path is None else beam_path
     result = ChapterResult(metrics={}, comparison=[])
     progress("gvt: FRF and coherence of the hammer hits")
     with np.load(hits_path) as data:

@@ -30,6 +30,7 @@ from fusevib.report.chapter5 import run_chapter5
 from fusevib.report.chapter_result import ChapterResult
 from fusevib.report.directory import MARKER, check_report_directory, install_report, marker_text
 from fusevib.report.disturbances import run_disturbances
+from fusevib.report.gvt import run_gvt
 from fusevib.report.mount import run_mount
 
 METRICS_SCHEMA = "fusevib.metrics/1"
@@ -119,6 +120,16 @@ CHAPTERS = (
         "and with accelerometer feedback added; against the actuator's latency and the "
         "sensor noise.",
         run_mount,
+        thesis=False,
+    ),
+    Chapter(
+        "gvt",
+        "gvt (ground vibration test)",
+        "Beyond the thesis: from a ground vibration test to an updated model",
+        "Measured data: FRFs and coherence from five hammer hits (pyFRF's), the modes of a "
+        "measured beam by pLSCF with its stabilisation diagram (pyuff's), and the FE "
+        "aircraft updated until its modes agree with a simulated test of a perturbed one.",
+        run_gvt,
         thesis=False,
     ),
 )
