@@ -51,6 +51,10 @@ if TYPE_CHECKING:
         simulate,
         simulate_many,
     )
+    from fusevib.campaign.example import example_campaign
+    from fusevib.campaign.run import CampaignResult, run_campaign
+    from fusevib.campaign.spec import CampaignSpec, TaskKind
+    from fusevib.campaign.spec_file import read_campaign
     from fusevib.core.base import clone
     from fusevib.core.exceptions import (
         DimensionError,
@@ -202,6 +206,13 @@ _HOMES: dict[str, str] = {
     "FuselagePredictor": "prediction.predictor",
     "default_estimator": "prediction.predictor",
     "clone": "core.base",
+    # campaigns
+    "CampaignSpec": "campaign.spec",
+    "TaskKind": "campaign.spec",
+    "read_campaign": "campaign.spec_file",
+    "run_campaign": "campaign.run",
+    "CampaignResult": "campaign.run",
+    "example_campaign": "campaign.example",
     # ground vibration tests
     "estimate_frf": "gvt.frf_estimate",
     "EstimatedFrf": "gvt.frf_estimate",

@@ -59,6 +59,8 @@ def init_example_data(
                    cantilever under tip loads of 1..10 N, a row each
     forces.csv     seeded white-noise forces at the aircraft's ten
                    load points, 2 s every 1 ms: time, F_R<k>, F_L<k>
+    beam_frf.uff   measured, not generated: pyuff's beam accelerances
+                   (UFF 58), one response point, three hammer points
 
     The same seed writes the same files, and no file is replaced. The
     examples' identify, predictor fit and fly commands write the rest
