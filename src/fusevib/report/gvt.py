@@ -34,6 +34,7 @@ from fusevib.gvt.updating import UpdateResult, parameter_values, update_model, w
 from fusevib.gvt.windows import Window
 from fusevib.io.aircraft_file import default_aircraft
 from fusevib.io.frf_file import read_frf
+from fusevib.io.tables import write_columns_csv
 from fusevib.report import plots
 from fusevib.report.chapter_result import ChapterResult
 from fusevib.structure.aircraft import AircraftConfig
@@ -185,6 +186,11 @@ def _hammer(figures_dir: Path, result: ChapterResult, h1: EstimatedFrf, h2: Esti
         f"{100 * EXPONENTIAL_END:g} %), and the coherence (grey: {GOOD_COHERENCE:g}).",
         fig,
     )
+    write_columns_csv(
+        figures_dir / "gvt_hammer_frf.csv",
+        ("frequency_hz", "abs_h1", "abs_h2", "coherence"),
+        np.column_stack([f, H1, H2, coherence]),
+    )
     first = int(bad[0]) if bad.shape[0] else None
     return {
         "n_averages": h1.n_averages,
@@ -205,6 +211,34 @@ def _hammer(figures_dir: Path, result: ChapterResult, h1: EstimatedFrf, h2: Esti
 
 def _beam(figures_dir: Path, result: ChapterResult, extraction: ModalExtraction) -> Any:
     modes = extraction.modes
+    diagram = extraction.stabilisation
+    selected = set(diagram.selected)
+    rows = [
+        [
+            order,
+            abs(pole) / (2.0 * np.pi),
+            -pole.real / abs(pole),
+            float(diagram.stable_frequency[i][j]),
+            float(diagram.stable_damping[i][j]),
+            float(diagram.stable_mac[i][j]),
+            float((i, j) in selected),
+        ]
+        for i, order in enumerate(diagram.orders)
+        for j, pole in enumerate(diagram.poles[i])
+    ]
+    write_columns_csv(
+        figures_dir / "gvt_stabilisation.csv",
+        (
+            "model_order",
+            "natural_frequency_hz",
+            "damping_ratio",
+            "stable_frequency",
+            "stable_damping",
+            "stable_mac",
+            "selected",
+        ),
+        np.array(rows, dtype=float).reshape(-1, 7),
+    )
     result.add_figure(
         figures_dir,
         "gvt_stabilisation.png",
@@ -256,6 +290,13 @@ def _updating(
     axes[2].set_ylabel("frequency error (%)")
     axes[2].legend(fontsize=8)
     axes[2].grid(True, alpha=0.3)
+    write_columns_csv(
+        figures_dir / "gvt_updating.csv",
+        ("paired_test_mode", "frequency_error_nominal_percent", "frequency_error_updated_percent"),
+        np.column_stack(
+            [x, 100 * updated.frequency_errors_before, 100 * updated.frequency_errors_after]
+        ),
+    )
     result.add_figure(
         figures_dir,
         "gvt_updating.png",
