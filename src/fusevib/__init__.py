@@ -122,6 +122,7 @@ if TYPE_CHECKING:
     from fusevib.scenario.record import FlightRecord, read_flight
     from fusevib.sensing.electronics import ChargeAmplifier, MeasurementChain
     from fusevib.sensing.imu import Imu
+    from fusevib.sensing.tail_gauge import TailGauges
     from fusevib.sensing.piezo import (
         ChordEdge,
         PatchLayout,
@@ -222,6 +223,7 @@ _HOMES: dict[str, str] = {
     "ChargeAmplifier": "sensing.electronics",
     "StrainGaugeBridge": "sensing.strain_gauge",
     "Imu": "sensing.imu",
+    "TailGauges": "sensing.tail_gauge",
     "ChordEdge": "sensing.piezo",
     "chordwise_layout": "sensing.piezo",
     "wing_chordwise_voltages": "sensing.piezo",

@@ -154,6 +154,42 @@ def test_the_gust_reaches_the_tail_x_over_v_later(order: int) -> None:
     assert mean_delay == pytest.approx((x_ac - tail.position_m[0]) / V, rel=1e-9)
 
 
+def test_each_tail_s_load_output_is_its_quasi_steady_lift() -> None:
+    # N.horizontal_tail (along FE z) and N.vertical_tail (along FE y), in N, from the tail's
+    # own angle of attack: a pitch or yaw angle (alpha = -ry, beta = rz), a plunge or side
+    # velocity (-v / V) and the gust, which arrives (x_ac - x_tail) / V late. The horizontal
+    # tail's trim lift L_t also changes with the airspeed, 2 u_rel / V L_t.
+    flying = flying_aircraft(FLYING, delay_order=2, **QUASI_STEADY_RIGID)
+    system = flying.system
+    names, states = list(system.output_names), list(system.state_names)
+    assert names[-2:] == ["N.horizontal_tail", "N.vertical_tail"]
+    assert system.output_units[-2:] == ("N", "N")
+    flight, wing = FLYING.flight, FLYING.wing
+    V = flight.airspeed_m_s
+    q = 0.5 * flight.density_kg_m3 * V**2
+    x_ac = (wing.section.elastic_axis - 0.25) * wing.chord
+    C, D = system.C, system.D
+    rest = [k for k, name in enumerate(states) if name.startswith("delay.")]
+    A_d, B_d = system.A[np.ix_(rest, rest)], system.B[rest]
+    u, v, w = 0, 1, 2
+    for row, tail, angle, velocity, gust, sign in (
+        (-2, FLYING.horizontal_tail, "rigid.ry", "drigid.uz", w, -1.0),
+        (-1, FLYING.vertical_tail, "rigid.rz", "drigid.uy", v, 1.0),
+    ):
+        qsa = q * tail.area_m2 * tail.lift_curve_slope
+        assert C[row, states.index(angle)] == pytest.approx(sign * qsa, rel=1e-12)
+        assert C[row, states.index(velocity)] == pytest.approx(-qsa / V, rel=1e-12)
+        c = C[row, rest]
+        steady = D[row, gust] - c @ np.linalg.solve(A_d, B_d[:, gust])
+        assert steady == pytest.approx(sign * qsa / V, rel=1e-12)
+        mean_delay = c @ np.linalg.solve(A_d, np.linalg.solve(A_d, B_d[:, gust])) / steady
+        assert mean_delay == pytest.approx((x_ac - tail.position_m[0]) / V, rel=1e-9)
+    lift = flying.trim.tail_lift_n
+    steady_u = D[-2, u] - C[-2, rest] @ np.linalg.solve(A_d, B_d[:, u])
+    assert steady_u == pytest.approx(-2.0 * lift / V, rel=1e-12)
+    assert C[-2, states.index("drigid.ux")] == pytest.approx(2.0 * lift / V, rel=1e-12)
+
+
 def test_without_the_delay_the_tail_lifts_at_once() -> None:
     flying = flying_aircraft(FLYING, delay_order=0, **QUASI_STEADY_RIGID)
     assert not any(name.startswith("delay.") for name in flying.system.state_names)
@@ -172,9 +208,8 @@ def test_the_outputs_are_named_and_the_accelerations_are_the_rates_derivatives(u
     dofs = ("ux", "uy", "uz", "rx", "ry", "rz")
     assert system.input_names == ("u_g", "v_g", "w_g", "p_g")
     assert system.input_units == ("m/s", "m/s", "m/s", "rad/s")
-    assert system.output_names == tuple(
-        f"{prefix}F.{d}" for prefix in ("", "d", "dd") for d in dofs
-    )
+    fuselage = tuple(f"{prefix}F.{d}" for prefix in ("", "d", "dd") for d in dofs)
+    assert system.output_names == (*fuselage, "N.horizontal_tail", "N.vertical_tail")
     assert system.output_units[:3] == ("m", "m", "m")
     assert system.output_units[9:12] == ("rad/s", "rad/s", "rad/s")
     assert system.output_units[12] == "m/s^2"
@@ -236,7 +271,7 @@ def test_an_extra_output_reads_the_fe_displacements(unsteady) -> None:
         output_names=("heave", "tip"),
         output_units=("m", "m"),
     )
-    assert flying.system.output_names[-2:] == ("heave", "tip")
+    assert flying.system.output_names[18:20] == ("heave", "tip")
     np.testing.assert_allclose(flying.system.C[18], flying.system.C[2], rtol=1e-12, atol=0)
     basis = flying.assembly.basis
     np.testing.assert_allclose(

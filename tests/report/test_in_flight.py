@@ -57,15 +57,16 @@ def test_every_dof_moves_and_is_predicted_to_the_target(chapter) -> None:
         fits = metrics["predictor"]["fit_percent"][in_flight.CHOSEN_SET][row["case"]]
         assert row["fit_percent"] == fits
     assert metrics["predictor"]["chosen_meets_target"] is True
-    # 30 flap patches per wing, a leading- and a trailing-edge patch at two root stations per
-    # wing, six IMU channels
+    # 30 flap patches per wing, a leading- and a trailing-edge patch at each chordwise
+    # station of each wing, a gauge on each of the two tails, six IMU channels (three gyros)
     chord = 2 * 2 * (len(in_flight.CHORDWISE_SPAN_M) - 1)
     assert metrics["predictor"]["sensor_sets"] == {
         "flap": 60,
         "flap+chordwise": 60 + chord,
+        "flap+chordwise+tails": 62 + chord,
+        "flap+chordwise+tails+gyros": 65 + chord,
         "imu": 6,
-        "flap+imu": 66,
-        "flap+chordwise+imu": 66 + chord,
+        "flap+chordwise+tails+imu": 68 + chord,
     }
 
 
@@ -126,6 +127,7 @@ def test_sensor_note_follows_the_gains(chapter) -> None:
     metrics = copy.deepcopy(chapter[1].metrics)
     worst = metrics["predictor"]["worst_fit_percent"]
     worst["flap"] = dict.fromkeys(DOFS, 50.0)
+    worst["flap+chordwise+tails"] = dict.fromkeys(DOFS, 50.0)
     worst["flap+chordwise"] = {**dict.fromkeys(DOFS, 50.0), "x": 51.5, "rz": 48.5, "y": 50.9}
     text = next(n for n in notes(metrics) if n.startswith("What each sensor adds"))
     assert "they raise the worst fit of x and lower that of rz by a point or more" in text

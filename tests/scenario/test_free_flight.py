@@ -91,10 +91,15 @@ def flown():
     from fusevib.io.aircraft_file import read_aircraft
     from fusevib.sensing.imu import Imu
     from fusevib.sensing.piezo import PatchLayout
+    from fusevib.sensing.tail_gauge import TailGauges
 
     aircraft = read_aircraft(Path(str(files("fusevib.io") / "flight.toml")))
     flight = FreeFlight(
-        aircraft, chordwise=PatchLayout.uniform(0.0, 0.3, 2, h_b=1.0), imu=Imu(), n_modes=10
+        aircraft,
+        chordwise=PatchLayout.uniform(0.0, 0.3, 2, h_b=1.0),
+        tail_gauges=TailGauges(),
+        imu=Imu(),
+        n_modes=10,
     )
     return flight, flight.fly("moderate", duration_s=4.0, dt=0.01, seed=5)
 
@@ -136,11 +141,53 @@ def test_patches_are_recorded_through_the_chain(flown) -> None:
     assert names[:2] == ("V_R1", "V_R2")
     assert names[60:62] == ("V_RLE1", "V_RLE2")
     assert len(names) == 60 + 8
-    assert record.sensors.names == (*names, *flight.imu.names)
+    assert record.sensors.names == (*names, "M_HT", "M_VT", *flight.imu.names)
     chord = record.open_circuit.select(["V_RLE1", "V_RTE1"]).values
     np.testing.assert_allclose(chord[:, 0], -chord[:, 1], rtol=1e-12)  # opposite edges
     assert np.max(np.abs(chord)) > 0.0
     assert not np.allclose(record.sensors.values[:, :60], record.open_circuit.values[:, :60])
+
+
+def test_tail_gauges_read_each_tail_s_root_moment_down_to_dc(flown) -> None:
+    # The fin's root moment is its normal force times half its span, the horizontal tail's
+    # half-span root moment its normal force times an eighth of its span (uniform lift); the
+    # bridge's chain has no high-pass, so the recorded moment keeps the ideal one's mean, and
+    # its noise is 40 dB (1 %) below the gauges' own signal.
+    flight, record = flown
+    aircraft, flying = flight.aircraft, flight.flying.system
+    names = list(flying.output_names)
+    x = [names.index("N.horizontal_tail"), names.index("N.vertical_tail")]
+    arms = np.array([aircraft.horizontal_tail.span_m / 8.0, aircraft.vertical_tail.span_m / 2.0])
+    rows = [flight.system.output_names.index(name) for name in ("M_HT", "M_VT")]
+    np.testing.assert_allclose(flight.system.C[rows], arms[:, None] * flying.C[x], rtol=1e-15)
+    np.testing.assert_allclose(flight.system.D[rows], arms[:, None] * flying.D[x], rtol=1e-15)
+    assert flight.system.output_units[rows[0]] == "N m"
+    ideal = record.open_circuit.select(["M_HT", "M_VT"]).values
+    noise = record.sensors.select(["M_HT", "M_VT"]).values - ideal
+    assert np.all(np.std(ideal, axis=0) > 0.0)
+    # 401 samples of white noise: its std within 20 % of 1 % of the signals' std, mean 0
+    np.testing.assert_allclose(noise.std(), 0.01 * ideal.std(), rtol=0.2)
+    assert abs(noise.mean()) < 5.0 * noise.std() / np.sqrt(noise.size)
+
+
+def test_tail_gauges_refuse_a_high_pass() -> None:
+    from fusevib.sensing.electronics import MeasurementChain
+    from fusevib.sensing.tail_gauge import TailGauges
+
+    with pytest.raises(ValidationError, match="chain: expected no high-pass"):
+        TailGauges(chain=MeasurementChain(time_constant_s=10.0))
+    with pytest.raises(ValidationError, match="chain: expected a MeasurementChain"):
+        TailGauges(chain="dc")  # type: ignore[arg-type]
+    with pytest.raises(ValidationError, match="tail_gauges: expected a TailGauges"):
+        FreeFlight(flown_aircraft(), tail_gauges=MeasurementChain())  # type: ignore[arg-type]
+
+
+def flown_aircraft():
+    from importlib.resources import files
+
+    from fusevib.io.aircraft_file import read_aircraft
+
+    return read_aircraft(Path(str(files("fusevib.io") / "flight.toml")))
 
 
 def test_fly_checks_its_arguments(flown) -> None:

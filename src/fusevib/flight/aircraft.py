@@ -78,7 +78,9 @@ uses (``0``: no delay).
 trimmed path), ``dF.ux .. dF.rz`` (m/s, rad/s), ``ddF.ux .. ddF.rz`` (m/s^2, rad/s^2:
 accelerations in the inertial frame; an accelerometer's specific force along the body axes
 adds ``-g (ry, -rx, 0)``), then one per row of ``output_vectors`` (linear readings of the FE
-displacement vector, e.g. patch voltages). States: the coordinates ``rigid.ux .. rigid.rz``,
+displacement vector, e.g. patch voltages), then ``N.horizontal_tail`` and ``N.vertical_tail``
+(N, those present: each tail's own quasi-steady normal force change, along its trim lift
+direction, FE ``z`` and ``y``). States: the coordinates ``rigid.ux .. rigid.rz``,
 ``eta7 ..``, their rates (prefix ``d``), the lag states, the delay states.
 """
 
@@ -123,7 +125,8 @@ class FlyingAircraft:
     trim : Trim
         Its trimmed level flight.
     system : StateSpaceModel
-        Continuous: inputs ``u_g, v_g, w_g, p_g``; outputs ``F.*``, ``dF.*``, ``ddF.*``, extras.
+        Continuous: inputs ``u_g, v_g, w_g, p_g``; outputs ``F.*``, ``dF.*``, ``ddF.*``,
+        extras, ``N.*`` (the tails' loads).
     assembly : FlightAssembly
         What rebuilds the equations at another airspeed.
     output_vectors : ndarray, shape (n_extra, n_dof)
@@ -158,7 +161,7 @@ class FlyingAircraft:
     def state_matrix(self, airspeed_m_s: float) -> FloatArray:
         """Return ``A`` (1/s) of the same aircraft re-trimmed at ``airspeed_m_s`` (m/s)."""
         V = as_scalar(airspeed_m_s, "airspeed_m_s", positive=True, unit="m/s")
-        return self.assembly.matrices(V)[0]
+        return self.assembly.matrices(V).A
 
     def at_airspeed(self, airspeed_m_s: float) -> FlyingAircraft:
         """Return the same aircraft re-trimmed and linearised at ``airspeed_m_s`` (m/s)."""
@@ -329,7 +332,8 @@ def _assemble(
     extra_names: tuple[str, ...],
     extra_units: tuple[str, ...],
 ) -> FlyingAircraft:
-    A, B, trim, state_names = assembly.matrices(airspeed_m_s)
+    equations = assembly.matrices(airspeed_m_s)
+    A, B, trim = equations.A, equations.B, equations.trim
     n = assembly.n_coordinates
     fuselage = rigid_reading(assembly.model, np.zeros(3)) @ assembly.basis  # (6, n)
     readings = extra @ assembly.basis
@@ -342,9 +346,11 @@ def _assemble(
     acceleration = fuselage @ A[rate]
     extras = np.zeros((readings.shape[0], size))
     extras[:, :n] = readings
-    C = np.vstack([displacement, velocity, acceleration, extras])
+    C = np.vstack([displacement, velocity, acceleration, extras, equations.tail_load_C])
     D = np.zeros((C.shape[0], B.shape[1]))
     D[12:18] = fuselage @ B[rate]
+    D[C.shape[0] - len(equations.tail_names) :] = equations.tail_load_D
+    tail_names = tuple(f"N.{name}" for name in equations.tail_names)
     dofs = [label.split(".")[1] for label in FUSELAGE_FE_LABELS]
     units = ["m" if d.startswith("u") else "rad" for d in dofs]
     system = StateSpaceModel(
@@ -357,12 +363,14 @@ def _assemble(
         output_names=tuple(f"F.{d}" for d in dofs)
         + tuple(f"dF.{d}" for d in dofs)
         + tuple(f"ddF.{d}" for d in dofs)
-        + extra_names,
+        + extra_names
+        + tail_names,
         output_units=tuple(units)
         + tuple(f"{u}/s" for u in units)
         + tuple(f"{u}/s^2" for u in units)
-        + extra_units,
-        state_names=tuple(state_names),
+        + extra_units
+        + ("N",) * len(tail_names),
+        state_names=equations.state_names,
     )
     return FlyingAircraft(
         model=assembly.model,

@@ -11,6 +11,10 @@ surface contributes
 - ``E`` (N per m/s of each gust channel), undelayed (wing, fuselage, drag) or delayed
   (``E_d``, one per tail, fed by its Padé block);
 - the wing's circulatory lift, ``G Q_eff``, through the Wagner and Küssner lag states.
+
+Each tail's own normal force (N, along its lift direction at trim) is also returned as a row
+over the states and the gusts (:attr:`FlightEquations.tail_load_C`, ``tail_load_D``): what a
+load gauge at the tail's root reads (:mod:`fusevib.sensing.tail_gauge`).
 """
 
 from __future__ import annotations
@@ -33,6 +37,37 @@ from fusevib.structure.fe.aircraft_model import AircraftModel
 #: The gust inputs, the turbulence generator's ``u, v, w`` (m/s) and ``p`` (rad/s).
 GUST_INPUTS = ("u_g", "v_g", "w_g", "p_g")
 GUST_UNITS = ("m/s", "m/s", "m/s", "rad/s")
+
+
+@dataclass(frozen=True, eq=False)
+class FlightEquations:
+    """The flying aircraft's equations at one airspeed: ``x' = A x + B u``, and its tails' loads.
+
+    Attributes
+    ----------
+    A : ndarray, shape (n_states, n_states)
+        State matrix (1/s).
+    B : ndarray, shape (n_states, 4)
+        Input matrix, per unit of each gust input (:data:`GUST_INPUTS`).
+    trim : Trim
+        The trimmed level flight linearised about.
+    state_names : tuple of str
+    tail_names : tuple of str
+        The tails present, in the order of :func:`fusevib.flight.surfaces.tail_surfaces`.
+    tail_load_C : ndarray, shape (n_tails, n_states)
+        Each tail's normal force change (N) per unit of each state: the quasi-steady lift
+        along its trim lift direction (FE ``z`` for the horizontal tail, ``y`` for the fin).
+    tail_load_D : ndarray, shape (n_tails, 4)
+        The same per unit of each gust input (N per m/s or per rad/s).
+    """
+
+    A: FloatArray
+    B: FloatArray
+    trim: Trim
+    state_names: tuple[str, ...]
+    tail_names: tuple[str, ...]
+    tail_load_C: FloatArray
+    tail_load_D: FloatArray
 
 
 def gust_map(y_m: float) -> FloatArray:
@@ -132,8 +167,8 @@ class FlightAssembly:
         """Each strip's six motions on the coordinates: shape (6, n_strips, n_coordinates)."""
         return np.asarray(np.einsum("jkd,dc->kjc", self.strips.readings, self.basis))
 
-    def matrices(self, airspeed_m_s: float) -> tuple[FloatArray, FloatArray, Trim, list[str]]:
-        """Return ``A`` (1/s), ``B`` (per gust input), the trim and the state names at ``V``."""
+    def matrices(self, airspeed_m_s: float) -> FlightEquations:
+        """Return the equations (``A`` in 1/s, ``B`` per gust input) and tail loads at ``V``."""
         trim = self.trim(airspeed_m_s)
         V, rho, q = trim.airspeed_m_s, trim.density_kg_m3, trim.dynamic_pressure_pa
         n = self.n_coordinates
@@ -174,7 +209,8 @@ class FlightAssembly:
         E += 1.0 / V * (2.0 * _outer(Ux.T @ D0[:, 0], gx) + _outer(Uy.T @ D0[:, 0], gy))
         E += 1.0 / V * (Uz.T @ (D0 * Wu))
         # Tails and fuselage: quasi-steady, at their aerodynamic centres.
-        delayed: list[tuple[float, FloatArray]] = []
+        # Per tail: its delay, E_d, and its own normal force on z, z' and the delayed gust.
+        delayed: list[tuple[float, FloatArray, FloatArray, FloatArray, FloatArray]] = []
         for tail in self.tails:
             Ux, Uy, Uz, Rx, Ry, Rz = tail.reading @ self.basis
             n0 = tail.normal
@@ -187,15 +223,18 @@ class FlightAssembly:
             K += qsa * _outer(Un, r_alpha)
             Cm -= qsa / V * _outer(Un, Un)
             Ed += qsa / V * _outer(Un, gn)
+            on_z, on_rate, on_gust = qsa * r_alpha, -qsa / V * Un, qsa / V * gn
             lift = trim.tail_lift_n if tail.name == "horizontal_tail" else 0.0
             if lift != 0.0:
                 Cm += 2.0 * lift / V * _outer(Uz, Ux)
                 Ed -= 2.0 * lift / V * _outer(Uz, gx)
+                on_rate = on_rate + 2.0 * lift / V * Ux
+                on_gust = on_gust - 2.0 * lift / V * gx
                 Cm -= lift / V * _outer(Ux, Uz)
                 Ed += lift / V * _outer(Ux, gust[2])
                 K -= lift * _outer(Uy, Rx)
             tau = max(0.0, (d - float(tail.position_m[0])) / V)
-            delayed.append((tau, Ed))
+            delayed.append((tau, Ed, on_z, on_rate, on_gust))
         fuselage = self.model.config.fuselage
         Ux, Uy, Uz, Rx, Ry, Rz = rigid_reading(self.model, np.zeros(3)) @ self.basis
         gust0 = gust_map(0.0)
@@ -221,9 +260,9 @@ class FlightAssembly:
         Qd: FloatArray,
         Qv: FloatArray,
         Wu: FloatArray,
-        delayed: list[tuple[float, FloatArray]],
+        delayed: list[tuple[float, FloatArray, FloatArray, FloatArray, FloatArray]],
         trim: Trim,
-    ) -> tuple[FloatArray, FloatArray, Trim, list[str]]:
+    ) -> FlightEquations:
         n, m = self.n_coordinates, Qd.shape[0]
         b = self.strips.semichord_m
         wagner = WAGNER_JONES if self.lift is LiftModel.WAGNER else None
@@ -233,12 +272,14 @@ class FlightAssembly:
         blocks = []
         direct = E + G @ Dk @ Wu
         names: list[str] = []
-        for tail, (tau, Ed) in zip(self.tails, delayed, strict=True):
+        loads: list[tuple[FloatArray, FloatArray, FloatArray, FloatArray]] = []
+        for tail, (tau, Ed, on_z, on_rate, on_gust) in zip(self.tails, delayed, strict=True):
             used = np.flatnonzero(np.any(Ed != 0.0, axis=0))
             Ad, Bd, Cd, Dd = delay_block(tau, self.delay_order, int(used.size))
             select = np.eye(4)[used]
             direct = direct + Ed[:, used] @ Dd @ select
             blocks.append((Ad, Bd @ select, Ed[:, used] @ Cd))
+            loads.append((on_z, on_rate, on_gust[used] @ Cd, on_gust[used] @ Dd @ select))
             order = Ad.shape[0] // max(int(used.size), 1)
             names += [
                 f"delay.{tail.name}.{GUST_INPUTS[c]}.{k + 1}" for c in used for k in range(order)
@@ -264,11 +305,17 @@ class FlightAssembly:
         B[rate] = Minv @ direct
         B[gusts] = Bk @ Wu
         start = 2 * n + nl + nk
-        for Ad, Bd, force in blocks:
+        load_C = np.zeros((len(loads), size))
+        load_D = np.zeros((len(loads), 4))
+        for j, ((Ad, Bd, force), (on_z, on_rate, on_delay, feed)) in enumerate(
+            zip(blocks, loads, strict=True)
+        ):
             block = slice(start, start + Ad.shape[0])
             A[block, block] = Ad
             B[block] = Bd
             A[rate, block] = Minv @ force
+            load_C[j, z], load_C[j, rate], load_C[j, block] = on_z, on_rate, on_delay
+            load_D[j] = feed
             start += Ad.shape[0]
         lag_names = [
             f"{kind}.{strip}.{i + 1}"
@@ -282,7 +329,15 @@ class FlightAssembly:
             + lag_names
             + names
         )
-        return A, B, trim, state_names
+        return FlightEquations(
+            A=A,
+            B=B,
+            trim=trim,
+            state_names=tuple(state_names),
+            tail_names=tuple(tail.name for tail in self.tails),
+            tail_load_C=load_C,
+            tail_load_D=load_D,
+        )
 
 
 def _lever_stiffness(trim: Trim, strips: FlightStrips) -> FloatArray:

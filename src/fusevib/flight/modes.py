@@ -171,8 +171,9 @@ def _reference(
         delay_order=0,
         coordinate_names=assembly.coordinate_names[:6],
     )
-    A, _, _, names = rigid.matrices(speed)
-    values, vectors, _ = _eig(A, tuple(names))
+    equations = rigid.matrices(speed)
+    A = equations.A
+    values, vectors, _ = _eig(A, equations.state_names)
     angles = _angles(vectors, 6, speed)
     longitudinal = np.sum(np.abs(angles[[1, 3, 5]]) ** 2, axis=0) >= np.sum(
         np.abs(angles[[0, 2, 4]]) ** 2, axis=0

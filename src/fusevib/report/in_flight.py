@@ -24,10 +24,20 @@ z (rad/s: what a pointing payload must reject). The metrics key them by DOF: ``x
 specific forces, ``rx, ry, rz`` the rates.
 
 Sensors: the 60 flap-bending patches (one per element, the thesis's) through the 10 s charge
-amplifier and noise 40 dB below their voltages; chordwise-bending patches at the wing roots
+amplifier and noise 40 dB below their voltages; chordwise-bending patches along the span
 (:data:`CHORDWISE_SPAN_M`, leading and trailing edge, both wings: in-plane loads, which the flap
-patches cannot see), through the same chain with their own noise; a fuselage IMU at the
-reference point (:class:`~fusevib.sensing.imu.Imu`, ADIS16470 noise and bias).
+patches cannot see), through the same chain with their own noise; a root bending-moment gauge
+on each tail (:class:`~fusevib.sensing.tail_gauge.TailGauges`: the tails' loads, which no wing
+sensor sees), DC-coupled, noise 40 dB below their signal; a fuselage IMU at the reference point
+(:class:`~fusevib.sensing.imu.Imu`, ADIS16470 noise and bias), whole or its gyros alone.
+
+**What strain can and cannot see.** A strain sensor reads a load, and the aircraft's loads are
+its mass times its accelerations (Newton): the aerodynamic force is ``m f``, the specific force
+itself, so the wing and tail sensors can give ``f``. An angular rate is the time integral of the
+angular acceleration the loads give: its slow part, the aircraft turning with the air (rolling
+with a p gust, weathercocking into a v gust, the spiral and phugoid motions), loads nothing and
+strains nothing. Strain alone cannot predict the rates; gyros can. The chapter shows it with
+the sensor sets.
 """
 
 from __future__ import annotations
@@ -54,6 +64,7 @@ from fusevib.report.in_flight_notes import add_tables, notes
 from fusevib.scenario.free_flight import FreeFlight, FreeFlightRecord
 from fusevib.sensing.imu import Imu
 from fusevib.sensing.piezo import PatchLayout
+from fusevib.sensing.tail_gauge import TailGauges
 from fusevib.structure.aircraft import AircraftConfig
 
 #: Sample time of the flights and the predictor (s): 100 Hz.
@@ -72,12 +83,19 @@ QUANTITIES = {
     "ry": "angular rate about y (rad/s)",
     "rz": "angular rate about z (rad/s)",
 }
-#: Span positions of the chordwise patches on each wing (m from the root): two at the root.
-CHORDWISE_SPAN_M = (0.0, 0.15, 0.3)
-#: The sensor sets compared, by name, and what each holds (a channel-name test).
-SENSOR_SETS = ("flap", "flap+chordwise", "imu", "flap+imu", "flap+chordwise+imu")
-#: The sensor set whose validation rows go to ``predictor.validation``.
-CHOSEN_SET = "flap+chordwise+imu"
+#: Span positions of the chordwise patches on each wing (m from the root): four along the span.
+CHORDWISE_SPAN_M = (0.0, 0.4, 0.8, 1.2, 1.6)
+#: The sensor sets compared, by name: groups of :func:`sensor_channels` joined by ``+``.
+SENSOR_SETS = (
+    "flap",
+    "flap+chordwise",
+    "flap+chordwise+tails",
+    "flap+chordwise+tails+gyros",
+    "imu",
+    "flap+chordwise+tails+imu",
+)
+#: The sensor set whose validation rows go to ``predictor.validation``: every sensor.
+CHOSEN_SET = "flap+chordwise+tails+imu"
 #: The predictor's fixed state order and (past = future) horizon in samples.
 ORDER, HORIZON = 20, 10
 #: The validation target (%): on each DOF of every record not trained on.
@@ -87,7 +105,7 @@ CHAPTER_SEED = 18
 ROLE_TRAINING, ROLE_VALIDATION = 1, 2
 #: Leads of the lead-time study (samples; full run only) and the sets it compares.
 LEADS = (5,)
-LEAD_SETS = ("imu", "flap+chordwise+imu")
+LEAD_SETS = ("imu", CHOSEN_SET)
 #: The speed sweep of the flutter study (m/s): from, to.
 SWEEP_M_S = (12.0, 80.0)
 
@@ -108,15 +126,29 @@ def free_flight() -> FreeFlight:
     """Return the chapter's flight: every sensor on board (the sets select from them)."""
     edges = np.asarray(CHORDWISE_SPAN_M)
     films = PatchLayout.uniform(float(edges[0]), float(edges[-1]), edges.size - 1, h_b=1.0)
-    return FreeFlight(flight_aircraft(), chordwise=films, imu=Imu())
+    return FreeFlight(flight_aircraft(), chordwise=films, tail_gauges=TailGauges(), imu=Imu())
 
 
 def sensor_channels(flight: FreeFlight, name: str) -> tuple[str, ...]:
-    """Return the channels of one sensor set of :data:`SENSOR_SETS`."""
+    """Return the channels of one sensor set of :data:`SENSOR_SETS`.
+
+    The groups: ``flap``, ``chordwise`` (patches), ``tails`` (root gauges), ``imu`` (all six
+    channels) and ``gyros`` (the IMU's three angular rates).
+    """
     n_flap = 2 * flight.patches.n_patches  # the flap patches come first
     flap, chordwise = flight.patch_names[:n_flap], flight.patch_names[n_flap:]
-    imu = () if flight.imu is None else flight.imu.names
-    parts = {"flap": flap, "chordwise": chordwise, "imu": imu}
+    imu: tuple[str, ...] = ()
+    gyros: tuple[str, ...] = ()
+    if flight.imu is not None:
+        imu = flight.imu.names
+        gyros = tuple(c for c, u in zip(imu, flight.imu.units, strict=True) if u == "rad/s")
+    parts = {
+        "flap": flap,
+        "chordwise": chordwise,
+        "tails": flight.gauge_names,
+        "imu": imu,
+        "gyros": gyros,
+    }
     return tuple(c for part in name.split("+") for c in parts[part])
 
 
@@ -359,7 +391,7 @@ def run_in_flight(
     ChapterResult
     """
     metrics, data = run_study(
-        training_s=30.0 if quick else 120.0,
+        training_s=90.0 if quick else 120.0,
         test_s=20.0 if quick else 90.0,
         replicates=1 if quick else 2,
         n_speeds=6 if quick else 30,

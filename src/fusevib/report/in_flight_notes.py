@@ -15,10 +15,13 @@ DOFS = ("x", "y", "z", "rx", "ry", "rz")
 _SET_LABELS = {
     "flap": "60 flap patches",
     "flap+chordwise": "flap + chordwise patches",
+    "flap+chordwise+tails": "wing patches + tail gauges",
+    "flap+chordwise+tails+gyros": "wing patches + tail gauges + gyros",
     "imu": "IMU alone",
-    "flap+imu": "flap patches + IMU",
-    "flap+chordwise+imu": "flap + chordwise + IMU",
+    "flap+chordwise+tails+imu": "every sensor",
 }
+#: The strain sensors together (the wings' patches and the tails' gauges).
+STRAIN_SET = "flap+chordwise+tails"
 
 
 def label(name: str) -> str:
@@ -104,6 +107,43 @@ def _fits(values: dict[str, float]) -> str:
     return ", ".join(f"{d} {values[d]:.1f} %" for d in DOFS)
 
 
+def _gains(gains: dict[str, float]) -> str:
+    return ", ".join(f"{d} {gains[d]:+.1f}" for d in DOFS)
+
+
+def _with_everything(predictor: dict[str, Any], imu: dict[str, float]) -> str:
+    """Say what the strain sensors do to the IMU's worst fits when both are given at once."""
+    chosen = predictor["chosen_set"]
+    every = predictor["worst_fit_percent"][chosen]
+    change = {d: every[d] - imu[d] for d in DOFS}
+    lower = [d for d in DOFS if change[d] <= -1.0]
+    extra = predictor["sensor_sets"][chosen] - predictor["sensor_sets"]["imu"]
+    return (
+        f" Adding the {extra} strain channels to the IMU ({label(chosen)}): "
+        + _gains(change)
+        + " points"
+        + (
+            f"; the worst fit of {', '.join(lower)} drops by a point or more, as the predictor "
+            f"has {extra} more inputs to fit from the same {predictor['training']['duration_s']:g} "
+            "s of training"
+            if lower
+            else ""
+        )
+        + "."
+    )
+
+
+def _effect(gains: dict[str, float]) -> str:
+    """Say which worst fits a sensor group raises or lowers by a point or more."""
+    helped = [d for d in DOFS if gains[d] >= 1.0]
+    hurt = [d for d in DOFS if gains[d] <= -1.0]
+    return (
+        (f"they raise the worst fit of {', '.join(helped)}" if helped else "they raise none")
+        + (f" and lower that of {', '.join(hurt)}" if hurt else "")
+        + " by a point or more"
+    )
+
+
 def notes(metrics: dict[str, Any]) -> list[str]:
     """Write the chapter's notes, every number from ``metrics``."""
     modes = {m["mode"]: m for m in metrics["flight_modes"]}
@@ -186,26 +226,27 @@ def notes(metrics: dict[str, Any]) -> list[str]:
             else f"With {label(chosen)} the lowest fit is {lowest:.1f} %: below the {target:g} % target."
         )
     )
-    flap, chord, imu = worst.get("flap"), worst.get("flap+chordwise"), worst.get("imu")
-    if flap is not None and chord is not None and imu is not None:
-        gains = {d: chord[d] - flap[d] for d in DOFS}
-        helped = [d for d in DOFS if gains[d] >= 1.0]
-        hurt = [d for d in DOFS if gains[d] <= -1.0]
-        effect = (
-            (f"they raise the worst fit of {', '.join(helped)}" if helped else "they raise none")
-            + (f" and lower that of {', '.join(hurt)}" if hurt else "")
-            + " by a point or more"
-        )
+    sets = ("flap", "flap+chordwise", STRAIN_SET, f"{STRAIN_SET}+gyros", "imu")
+    if all(name in worst for name in sets):
+        flap, chord, strain, gyros, imu = (worst[name] for name in sets)
+        chord_gain = {d: chord[d] - flap[d] for d in DOFS}
+        tail_gain = {d: strain[d] - chord[d] for d in DOFS}
         out.append(
-            "What each sensor adds. The flap patches see the wings' lift: vertical specific force "
-            f"{flap['z']:.1f} %. The chordwise patches at the roots see the in-plane loads (drag, "
-            "fore-aft and yaw inertia): "
-            + ", ".join(f"{d} {gains[d]:+.1f}" for d in DOFS)
-            + f" points over the flap patches alone; {effect}. No wing patch sees the fin's and "
-            "the fuselage's side force, nor the slow spiral and phugoid content of the rates, "
-            "for which the wings do not strain. The IMU measures the predicted quantities "
-            "themselves, with its noise and bias, so with it the predictor is a denoising "
-            f"filter at zero lead: IMU alone {_fits(imu)}."
+            "What each sensor adds (worst fits). The flap patches see the wings' lift: vertical "
+            f"specific force {flap['z']:.1f} %. The chordwise patches along the span see the "
+            "in-plane loads (drag, the lift's tilt, fore-aft and yaw inertia): "
+            + _gains(chord_gain)
+            + f" points over the flap patches alone; {_effect(chord_gain)}. The tail gauges see "
+            "the tails' loads, the fin's side force above all: "
+            + _gains(tail_gain)
+            + " points more. The strain sensors together give the specific forces (x "
+            f"{strain['x']:.1f} %, y {strain['y']:.1f} %, z {strain['z']:.1f} %) but not the "
+            f"rates (rx {strain['rx']:.1f} %, ry {strain['ry']:.1f} %, rz {strain['rz']:.1f} %): "
+            "a load is a mass times an acceleration, and a rate's slow part, the aircraft "
+            "turning with the air, loads and strains nothing. With the IMU's gyros added: "
+            f"{_fits(gyros)}. The IMU alone: {_fits(imu)}; it measures the predicted quantities "
+            "themselves, with its noise and bias, so at zero lead the predictor is a denoising "
+            "filter of its readings." + _with_everything(predictor, imu)
         )
     leads = predictor["lead_time_cost"]
     if leads:
@@ -220,15 +261,15 @@ def notes(metrics: dict[str, Any]) -> list[str]:
                 gain = {d: by_set[best][d] - by_set["imu"][d] for d in DOFS}
                 up = [d for d in DOFS if gain[d] >= 1.0]
                 text += (
-                    f"; the wing patches add {', '.join(f'{d} {gain[d]:+.1f}' for d in up)} points"
+                    f"; the strain sensors add {', '.join(f'{d} {gain[d]:+.1f}' for d in up)} points"
                     if up
-                    else "; the wing patches add nothing"
+                    else "; the strain sensors add nothing"
                 )
             parts.append(text)
         out.append(
             "The cost of a lead time (predicting t + lead to cover a mount's latency; "
             f"{leads[0]['case']}): " + "; ".join(parts) + ". At zero lead the IMU reads what is "
-            "predicted; ahead of time it must extrapolate, and the wing patches strain as the "
+            "predicted; ahead of time it must extrapolate, and the wings and tails strain as the "
             "gust loads arrive, before the fuselage has moved."
         )
     return out

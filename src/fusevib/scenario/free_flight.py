@@ -13,13 +13,15 @@ open-circuit voltages of the sensors on the wings:
 - optionally chordwise-bending patches on the leading and trailing edges
   (:func:`~fusevib.sensing.piezo.wing_chordwise_voltages`), ``V_RLE<i>``, ``V_RTE<i>``,
   ``V_LLE<i>``, ``V_LTE<i>``;
+- optionally a root bending-moment gauge on each tail (:class:`~fusevib.sensing.tail_gauge.TailGauges`),
+  ``M_HT``, ``M_VT`` (N m), each tail's load from the flying model times its moment arm;
 - optionally a fuselage IMU (:class:`~fusevib.sensing.imu.Imu`), whose ideal readings are a
   matrix times the fuselage outputs (:meth:`~fusevib.sensing.imu.Imu.readings_matrix`).
 
 :meth:`FreeFlight.fly` draws the turbulence, simulates the system and records the sensors: the
 patch voltages through the measurement chain (high-pass, gain, noise relative to each group's
-own voltages, flap and chordwise apart, as each group has its own amplifiers), the IMU with its
-datasheet noise and bias.
+own voltages, flap and chordwise apart, as each group has its own amplifiers), the tail gauges
+through their own DC-coupled chain, the IMU with its datasheet noise and bias.
 
 Simulation. The system is discretised exactly for gusts held over each sample (zero-order hold,
 ``Phi = expm(A dt)``, :func:`fusevib.analysis.transient.discretize`), then run by
@@ -62,6 +64,7 @@ from fusevib.sensing.piezo import (
     wing_chordwise_voltages,
     wing_patch_voltages,
 )
+from fusevib.sensing.tail_gauge import TailGauges
 from fusevib.structure.aircraft import AircraftConfig, SupportKind
 from fusevib.structure.fe.wing_fields import WingSide
 
@@ -211,6 +214,8 @@ class FreeFlight:
         Span positions of chordwise-bending patches on one wing: a leading- and a
         trailing-edge patch at each (mirrored); their lever arm comes from the chord
         (:func:`~fusevib.sensing.piezo.chordwise_layout`). None: no such patches.
+    tail_gauges : TailGauges, optional
+        A root bending-moment gauge on each tail. None: none.
     imu : Imu, optional
         A fuselage IMU. None: none.
     chain : MeasurementChain, default :data:`DEFAULT_CHAIN`
@@ -230,6 +235,7 @@ class FreeFlight:
     aircraft: AircraftConfig
     layout: PatchLayout | None = None
     chordwise: PatchLayout | None = None
+    tail_gauges: TailGauges | None = None
     imu: Imu | None = None
     chain: MeasurementChain = field(default_factory=lambda: DEFAULT_CHAIN)
     n_modes: int = 30
@@ -247,7 +253,12 @@ class FreeFlight:
                 + ("" if self.aircraft.flight is not None else " and no flight condition")
                 + "; for the thesis's elastic supports use fusevib.scenario.Flight"
             )
-        for name, kind in (("layout", PatchLayout), ("chordwise", PatchLayout), ("imu", Imu)):
+        for name, kind in (
+            ("layout", PatchLayout),
+            ("chordwise", PatchLayout),
+            ("tail_gauges", TailGauges),
+            ("imu", Imu),
+        ):
             value = getattr(self, name)
             if value is not None and not isinstance(value, kind):
                 raise ValidationError(
@@ -277,9 +288,24 @@ class FreeFlight:
         )
 
     @cached_property
+    def gauge_names(self) -> tuple[str, ...]:
+        """The tail gauges' channels, ``M_HT``, ``M_VT`` (those of the tails present)."""
+        if self.tail_gauges is None:
+            return ()
+        return self.tail_gauges.names(self._tails)
+
+    @cached_property
+    def _tails(self) -> tuple[str, ...]:
+        return tuple(
+            name
+            for name in ("horizontal_tail", "vertical_tail")
+            if getattr(self.aircraft, name) is not None
+        )
+
+    @cached_property
     def sensor_names(self) -> tuple[str, ...]:
-        """Every recorded channel: the patches, then the IMU's."""
-        return self.patch_names + (() if self.imu is None else self.imu.names)
+        """Every recorded channel: the patches, the tail gauges, then the IMU's."""
+        return self.patch_names + self.gauge_names + (() if self.imu is None else self.imu.names)
 
     @cached_property
     def flying(self) -> Any:
@@ -306,7 +332,7 @@ class FreeFlight:
 
     @cached_property
     def system(self) -> StateSpaceModel:
-        """Continuous system: gusts in; fuselage (18), patch voltages, IMU readings out."""
+        """Continuous system: gusts in; fuselage (18), patch voltages, gauges, IMU readings out."""
         system: StateSpaceModel = self.flying.system
         if tuple(system.input_names) != ("u_g", "v_g", "w_g", "p_g"):
             raise ValidationError(
@@ -318,6 +344,13 @@ class FreeFlight:
         C, D = system.C[rows], system.D[rows]
         units = [system.output_units[k] for k in rows]
         out = list(_fuselage_outputs()) + list(self.patch_names)
+        if self.tail_gauges is not None:
+            loads = [names.index(f"N.{tail}") for tail in self._tails]
+            arms = self.tail_gauges.moment_arms_m(self.aircraft, self._tails)[:, None]
+            C = np.vstack([C, arms * system.C[loads]])
+            D = np.vstack([D, arms * system.D[loads]])
+            out += self.gauge_names
+            units += ["N m"] * len(self.gauge_names)
         if self.imu is not None:
             flight = self.aircraft.flight
             assert flight is not None
@@ -431,17 +464,22 @@ class FreeFlight:
         y = run_discrete(self.discrete_system(step), values)
         n_flap = 2 * self.patches.n_patches
         n_patch = len(self.patch_names)
+        n_gauge = n_patch + len(self.gauge_names)
         ideal = y[:, 18:]
         recorded = np.empty_like(ideal)
-        groups = [(0, n_flap)] + ([(n_flap, n_patch)] if n_patch > n_flap else [])
-        for j, (a, b) in enumerate(groups):
+        groups = [(0, n_flap, self.chain)]
+        if n_patch > n_flap:
+            groups.append((n_flap, n_patch, self.chain))
+        if self.tail_gauges is not None:
+            groups.append((n_patch, n_gauge, self.tail_gauges.chain))
+        for j, (a, b, electronics) in enumerate(groups):
             chain = replace(
-                self.chain,
+                electronics,
                 seed=int(np.random.SeedSequence([noise, 0x9A7, j]).generate_state(1)[0] >> 1),
             )
             recorded[:, a:b] = chain.apply(ideal[:, a:b], step)
         if self.imu is not None:
-            recorded[:, n_patch:] = self.imu.measure(ideal[:, n_patch:], step, seed=noise)
+            recorded[:, n_gauge:] = self.imu.measure(ideal[:, n_gauge:], step, seed=noise)
         y, ideal, recorded = y[n_lead:], ideal[n_lead:], recorded[n_lead:]
         time = step * np.arange(y.shape[0], dtype=float)
         gust = TimeSignals(time, values[n_lead:], GUST_INPUTS, ("m/s", "m/s", "m/s", "rad/s"))
