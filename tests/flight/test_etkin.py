@@ -13,11 +13,9 @@ the Dutch roll.
 Beyond the issue, the full linear rigid-body equations from the same derivatives (Etkin &
 Reid sec. 4.9: :func:`~fusevib.flight.stability.longitudinal_matrix`,
 :func:`~fusevib.flight.stability.lateral_matrix`) must give every non-zero rigid-body root of
-the model, the phugoid and the spiral included, within 0.5 %. They agree to 1e-13 laterally;
-longitudinally the one modelling difference is where a wing strip's trim lift is tilted by the
-inflow: at its quarter chord here (``X_q = 0``, the lift's Kutta-Joukowski point), at the
-elastic axis in :mod:`fusevib.flight.assembly` (``X_q = L_w d / V`` = 0.81 N s), which moves
-the phugoid by 0.09 %.
+the model, the phugoid and the spiral included, within 0.5 %. They agree to round-off: both
+tilt each wing strip's trim lift by the inflow at its quarter chord (``X_q = 0``, the lift's
+Kutta-Joukowski point).
 """
 
 from __future__ import annotations
@@ -110,11 +108,9 @@ def test_every_rigid_body_root_against_the_full_linear_equations() -> None:
     def errors(etkin: np.ndarray) -> list[float]:
         return [abs(_match(roots, complex(root)) - root) / abs(root) for root in etkin]
 
-    # Laterally the two are the same equations (round-off). Longitudinally the model tilts each
-    # strip's trim lift by the inflow at the elastic axis, stability.py at the quarter chord
-    # (X_q = L_w d / V apart), which moves the phugoid by 8.7e-4: bounded at 1.5e-3.
+    # The same equations, laterally and longitudinally: round-off.
     assert max(errors(lateral)) < 1e-10, errors(lateral)
-    assert max(errors(longitudinal)) < 1.5e-3, errors(longitudinal)
+    assert max(errors(longitudinal)) < 1e-10, errors(longitudinal)
     # The model's other roots: the positions and the heading (zero), and the Pade delays of
     # the gust to the tails, which the motion does not feed.
     flying = flying_aircraft(

@@ -40,7 +40,8 @@ thrust ``T0 = D0`` (along the body x, at the fuselage node):
   tailwind gust ``u_g > 0``, air moving forward, lowers the airspeed and the drag: the held
   aircraft feels ``+2 D0 u_g / V`` along x);
 - each trim lift stays perpendicular to its local relative wind: it tilts forward by the
-  inflow angle ``(w_gust - v_z) / V`` (``+L0 (w_gust - v_z) / V`` along x) and rolls with its
+  inflow angle ``(w_gust - v_z) / V`` at its quarter chord, where it acts (the bound vortex:
+  ``+L0 (w_gust - v_z) / V`` along x) and rolls with its
   surface (``-L0 rx`` along y); each drag tilts with the wind (``D0 (gust - v) / V`` across
   it: Etkin & Reid's ``C_z_alpha = -(C_L_alpha + C_D)``, and a roll-damping share
   ``-rho V C_D sum c dy y^2 / 2``); the thrust turns with the body (``T0 (0, rz, -ry)``);

@@ -200,7 +200,7 @@ class FlightAssembly:
         L0 = np.asarray(trim.strip_lifts_n)[:, None]
         Cm += 2.0 / V * (at_ac.T @ (L0 * Ux))  # lift x 2 u_rel / V
         E -= 2.0 / V * _outer(at_ac.T @ L0[:, 0], gx)
-        Cm -= 1.0 / V * (Ux.T @ (L0 * Uz))  # the lift tilts with the local inflow
+        Cm -= 1.0 / V * (Ux.T @ (L0 * at_ac))  # the lift tilts with the inflow at its AC
         E += 1.0 / V * (Ux.T @ (L0 * Wu))
         K -= (Uy + d * Rz).T @ (L0 * Rx)  # and rolls with the strip (at the AC)
         # Each strip's drag: along the local wind, 2 u_rel / V more of it.
