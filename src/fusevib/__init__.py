@@ -122,7 +122,6 @@ if TYPE_CHECKING:
     from fusevib.scenario.record import FlightRecord, read_flight
     from fusevib.sensing.electronics import ChargeAmplifier, MeasurementChain
     from fusevib.sensing.imu import Imu
-    from fusevib.sensing.tail_gauge import TailGauges
     from fusevib.sensing.piezo import (
         ChordEdge,
         PatchLayout,
@@ -139,6 +138,7 @@ if TYPE_CHECKING:
     )
     from fusevib.sensing.reconstruction import Boundary, reconstruct
     from fusevib.sensing.strain_gauge import BridgeKind, SensorKind, StrainGaugeBridge
+    from fusevib.sensing.tail_gauge import TailGauges
     from fusevib.structure.aircraft import (
         AircraftConfig,
         FlightCondition,

@@ -25,14 +25,14 @@ definiteness), refined by bisection in the same way.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from fusevib.aero.strip import AeroelasticWing
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.validation import ComplexArray, FloatArray, as_vector, readonly
 
@@ -42,6 +42,28 @@ SPEED_RTOL = 1e-6
 REAL_RTOL = 1e-9
 #: A mode whose damping ratio never exceeds this in magnitude over the sweep is inert.
 INERT_DAMPING = 1e-9
+
+
+class SweptModel(Protocol):
+    """What a sweep needs: the state matrix at each airspeed, its first states modal.
+
+    :class:`~fusevib.aero.strip.AeroelasticWing` is one; the flying aircraft's view of
+    :mod:`fusevib.flight.flutter` another.
+    """
+
+    @property
+    def n_modes(self) -> int:
+        """The tracked structural modes: the first ``n_modes`` states are their coordinates."""
+        ...
+
+    @property
+    def air_density(self) -> float:
+        """kg/m^3."""
+        ...
+
+    def state_matrix(self, airspeed_m_s: float) -> FloatArray:
+        """Return the state matrix (1/s) at ``airspeed_m_s`` (m/s)."""
+        ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,7 +122,7 @@ def _modal_parts(vectors: np.ndarray, n_modes: int) -> np.ndarray:
     return np.asarray(parts / np.where(norms > 0.0, norms, 1.0))
 
 
-def _roots(wing: AeroelasticWing, speed: float) -> tuple[np.ndarray, np.ndarray]:
+def _roots(wing: SweptModel, speed: float) -> tuple[np.ndarray, np.ndarray]:
     """Upper-half-plane and real roots at ``speed``, with their normalised modal parts."""
     values, vectors = scipy.linalg.eig(wing.state_matrix(speed))
     keep = values.imag >= -REAL_RTOL * np.abs(values)
@@ -120,7 +142,8 @@ def _assign(
     return chosen
 
 
-def _is_real(value: complex) -> bool:
+def is_real_root(value: complex) -> bool:
+    """Whether a root is real: ``|Im| <= REAL_RTOL |lambda|``."""
     return abs(value.imag) <= REAL_RTOL * abs(value) + 1e-300
 
 
@@ -135,15 +158,21 @@ def _bisect(low: float, high: float, unstable: Any) -> float:
     return 0.5 * (low + high)
 
 
-def flutter_sweep(wing: AeroelasticWing, speeds_m_s: Any) -> FlutterResult:
+def flutter_sweep(
+    wing: SweptModel, speeds_m_s: Any, *, diverged: Callable[[float], bool] | None = None
+) -> FlutterResult:
     """Sweep the airspeed, track the modes, find flutter and divergence (see the module docstring).
 
     Parameters
     ----------
-    wing : AeroelasticWing
-        The aeroelastic wing (:func:`~fusevib.aero.strip.aeroelastic_wing`).
+    wing : SweptModel
+        The aeroelastic wing (:func:`~fusevib.aero.strip.aeroelastic_wing`), or any model with
+        ``state_matrix(V)``, ``n_modes`` and ``air_density``.
     speeds_m_s : array_like, shape (n_speeds,)
         Airspeeds (m/s), positive and strictly increasing, at least two.
+    diverged : callable, optional
+        ``diverged(V)``: whether the model is statically divergent at ``V`` (m/s). Default:
+        whether any real root of the state matrix is positive.
 
     Returns
     -------
@@ -158,15 +187,26 @@ def flutter_sweep(wing: AeroelasticWing, speeds_m_s: Any) -> FlutterResult:
     if np.any(np.diff(speeds) <= 0.0):
         raise ValidationError("speeds_m_s: expected strictly increasing airspeeds (m/s)")
     n = wing.n_modes
+    if n < 1:
+        raise ValidationError(f"wing: expected structural modes to track, got {n}")
+
+    def any_positive_real(speed: float) -> bool:
+        values = np.linalg.eigvals(wing.state_matrix(speed))
+        return any(is_real_root(v) and v.real > 0.0 for v in values)
+
     tracked = np.zeros((speeds.size, n), dtype=complex)
     parts_at: list[np.ndarray] = []
     unstable_real = np.zeros(speeds.size, dtype=bool)
     for i, speed in enumerate(speeds):
         values, parts = _roots(wing, float(speed))
-        unstable_real[i] = any(_is_real(v) and v.real > 0.0 for v in values)
+        unstable_real[i] = (
+            any(is_real_root(v) and v.real > 0.0 for v in values)
+            if diverged is None
+            else diverged(float(speed))
+        )
         if i == 0:
             share = np.abs(parts) ** 2  # (n_modes, n_roots): share of mode r in each root
-            weight = np.array([0.0 if _is_real(v) else 1.0 for v in values])[None, :]
+            weight = np.array([0.0 if is_real_root(v) else 1.0 for v in values])[None, :]
             chosen = scipy.optimize.linear_sum_assignment(-(share * weight))[1]
         else:
             chosen = _assign(tracked[i - 1], parts_at[-1], values, parts)
@@ -179,24 +219,17 @@ def flutter_sweep(wing: AeroelasticWing, speeds_m_s: Any) -> FlutterResult:
             continue
         for i in range(speeds.size - 1):
             a, b = tracked[i, r], tracked[i + 1, r]
-            if zeta[i, r] > 0.0 >= zeta[i + 1, r] and not _is_real(a) and not _is_real(b):
+            if zeta[i, r] > 0.0 >= zeta[i + 1, r] and not is_real_root(a) and not is_real_root(b):
                 speed, root = _refine_flutter(wing, speeds[i], speeds[i + 1], a, b)
                 if flutter is None or speed < flutter[0]:
                     flutter = (speed, abs(root.imag) / (2.0 * math.pi), r)
                 break
     divergence = None
-    if unstable_real[0]:
-        divergence = None  # already divergent at the first speed: no crossing in the range
-    else:
-        hits = np.flatnonzero(unstable_real)
-        if hits.size:
-            k = int(hits[0])
-
-            def diverged(speed: float) -> bool:
-                values = np.linalg.eigvals(wing.state_matrix(speed))
-                return any(_is_real(v) and v.real > 0.0 for v in values)
-
-            divergence = _bisect(float(speeds[k - 1]), float(speeds[k]), diverged)
+    hits = np.flatnonzero(unstable_real)
+    if hits.size and not unstable_real[0]:  # divergent from the first speed: no crossing
+        k = int(hits[0])
+        test = any_positive_real if diverged is None else diverged
+        divergence = _bisect(float(speeds[k - 1]), float(speeds[k]), test)
     return FlutterResult(
         speeds_m_s=readonly(speeds),
         eigenvalues=readonly(tracked),
@@ -209,7 +242,7 @@ def flutter_sweep(wing: AeroelasticWing, speeds_m_s: Any) -> FlutterResult:
 
 
 def _refine_flutter(
-    wing: AeroelasticWing, low: float, high: float, root_low: complex, root_high: complex
+    wing: SweptModel, low: float, high: float, root_low: complex, root_high: complex
 ) -> tuple[float, complex]:
     """Bisect the flutter crossing between two sweep speeds; the speed and its root."""
 
@@ -217,7 +250,7 @@ def _refine_flutter(
         fraction = (speed - low) / (high - low)
         guess = root_low + fraction * (root_high - root_low)
         values = np.linalg.eigvals(wing.state_matrix(speed))
-        values = values[[not _is_real(v) and v.imag > 0.0 for v in values]]
+        values = values[[not is_real_root(v) and v.imag > 0.0 for v in values]]
         root = complex(values[int(np.argmin(np.abs(values - guess)))])
         return root
 
