@@ -135,3 +135,23 @@ def test_a_flying_goland_wing_flutters_where_goland_says(tmp_path: Path, capsys)
     assert summary["flutter_speed_m_s"] == pytest.approx(FLUTTER_SPEED_M_S, rel=0.03)
     omega = 2.0 * math.pi * summary["flutter_frequency_hz"]
     assert omega == pytest.approx(FLUTTER_FREQUENCY_RAD_S, rel=0.03)
+
+
+def test_the_altitude_is_the_1976_standard_atmosphere_s(capsys) -> None:
+    # U.S. Standard Atmosphere 1976, Table I: 0.19476 kg/m^3 at 15 km geometric altitude,
+    # above the troposphere's 11 km.
+    code, text, err = run(
+        [
+            "flutter",
+            str(GOLAND_PATH),
+            "--speeds",
+            "20:40:2",
+            "--n-modes",
+            "2",
+            "--altitude",
+            "15000",
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    assert "rho 0.1948 kg/m^3" in text

@@ -80,7 +80,7 @@ if TYPE_CHECKING:
     from fusevib.core.structural import StructuralModel
     from fusevib.flight.aircraft import FlyingAircraft, flying_aircraft
     from fusevib.flight.atmosphere import Atmosphere, isa
-    from fusevib.flight.flutter import flight_flutter_sweep
+    from fusevib.flight.flutter import aircraft_flutter_sweep, flight_flutter_sweep
     from fusevib.flight.gust_delay import pade_delay
     from fusevib.flight.modes import FlightMode, FlightModeKind, flight_modes
     from fusevib.flight.stability import (
@@ -288,6 +288,7 @@ _HOMES: dict[str, str] = {
     "FlightMode": "flight.modes",
     "FlightModeKind": "flight.modes",
     "flight_flutter_sweep": "flight.flutter",
+    "aircraft_flutter_sweep": "flight.flutter",
     "pade_delay": "flight.gust_delay",
     "isa": "flight.atmosphere",
     "Atmosphere": "flight.atmosphere",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -9,7 +11,7 @@ from fusevib.aero.flutter import flutter_sweep
 from fusevib.aero.strip import GustModel, LiftModel, aeroelastic_wing
 from fusevib.core.exceptions import ValidationError
 from fusevib.flight.aircraft import flying_aircraft
-from fusevib.flight.flutter import flight_flutter_sweep
+from fusevib.flight.flutter import aircraft_flutter_sweep, flight_flutter_sweep
 from fusevib.io.aircraft_file import parse_aircraft
 from fusevib.structure.fe.aircraft_model import build_aircraft
 from tests.aero.goland import GOLAND_TOML
@@ -49,3 +51,27 @@ def test_the_spiral_mode_is_not_divergence() -> None:
     rigid = flying_aircraft(FLYING, rigid=True)
     with pytest.raises(ValidationError, match="aircraft: expected elastic modes"):
         flight_flutter_sweep(rigid, [20.0, 30.0])
+
+
+def test_an_aircraft_s_sweep_follows_its_supports() -> None:
+    # On its supports the wing is swept as fusevib.aero's aeroelastic wing; in flight the
+    # flying aircraft with its rigid-body modes free and n_modes elastic ones tracked.
+    goland = parse_aircraft(GOLAND_TOML, source="goland.toml")
+    on_supports = aircraft_flutter_sweep(goland, SPEEDS, n_modes=4, air_density_kg_m3=1.225)
+    clamped = flutter_sweep(
+        aeroelastic_wing(build_aircraft(goland), air_density=1.225, n_modes=4), SPEEDS
+    )
+    np.testing.assert_array_equal(on_supports.eigenvalues, clamped.eigenvalues)
+    flying = aircraft_flutter_sweep(FLYING, [20.0, 30.0], n_modes=4, air_density_kg_m3=1.0)
+    direct = flight_flutter_sweep(
+        flying_aircraft(
+            replace(FLYING, flight=replace(FLYING.flight, density_kg_m3=1.0)), n_modes=10
+        ),
+        [20.0, 30.0],
+    )
+    np.testing.assert_array_equal(flying.eigenvalues, direct.eigenvalues)
+    assert flying.air_density == 1.0
+    with pytest.raises(ValidationError, match=r"n_modes: expected an integer from 1 to \d+"):
+        aircraft_flutter_sweep(FLYING, [20.0, 30.0], n_modes=0)
+    with pytest.raises(ValidationError, match="air_density_kg_m3: expected a positive"):
+        aircraft_flutter_sweep(goland, SPEEDS, air_density_kg_m3=-1.0)

@@ -63,7 +63,7 @@ def flutter(
     ] = None,
     altitude: Annotated[
         float | None,
-        typer.Option("--altitude", help="ISA altitude (m, 0 to 11000), instead of --density."),
+        typer.Option("--altitude", help="ISA altitude (m, 0 to 20000), instead of --density."),
     ] = None,
     n_modes: Annotated[
         int,
@@ -95,57 +95,30 @@ def flutter(
 
     Example: fusevib flutter goland.toml --speeds 100:160:13 --json
     """
-    import dataclasses
-
     import numpy as np
 
-    from fusevib.aero.flutter import flutter_sweep
-    from fusevib.aero.strip import aeroelastic_wing
-    from fusevib.core.exceptions import ValidationError
-    from fusevib.core.validation import as_scalar
-    from fusevib.flight.aircraft import flying_aircraft
-    from fusevib.flight.flutter import flight_flutter_sweep
+    from fusevib.flight.atmosphere import isa
+    from fusevib.flight.flutter import aircraft_flutter_sweep
     from fusevib.io import check_writable
     from fusevib.io.aircraft_file import read_aircraft
     from fusevib.io.tables import write_columns_csv
-    from fusevib.loads.aero import SEA_LEVEL_DENSITY
-    from fusevib.loads.gusts import isa_density_ratio
-    from fusevib.structure.aircraft import SupportKind
-    from fusevib.structure.fe.aircraft_model import build_aircraft
 
     target = check_writable(out, "--out", inputs=[aircraft]) if out is not None else None
     start, stop, count = parse_speeds(speeds)
     if density is not None and altitude is not None:
         raise FusevibError("--density: give either --density or --altitude, not both")
-    with flag_names(altitude="--altitude", air_density="--density", n_modes="--n-modes"):
-        if altitude is not None:
-            rho: float | None = SEA_LEVEL_DENSITY * isa_density_ratio(altitude)
-        else:
-            rho = density
-        if rho is not None:
-            rho = as_scalar(rho, "air_density", positive=True, unit="kg/m^3")
+    with flag_names(altitude_m="--altitude", air_density_kg_m3="--density", n_modes="--n-modes"):
+        rho = density if altitude is None else isa(altitude).density_kg_m3
         with file_argument("AIRCRAFT"):
             config = read_aircraft(aircraft)
-        sweep = np.linspace(start, stop, count)
-        if config.supports.kind is SupportKind.FLIGHT and config.flight is not None:
-            # free-flying: the six rigid-body modes fly, the elastic ones are tracked
-            if rho is not None:
-                flight = dataclasses.replace(config.flight, density_kg_m3=rho)
-                config = dataclasses.replace(config, flight=flight)
-            most = build_aircraft(config).structural.n_dof - 7  # flying_aircraft's limit
-            if not 1 <= n_modes <= most:
-                raise ValidationError(
-                    f"--n-modes: expected an integer from 1 to {most} (elastic modes of the "
-                    f"flying aircraft), got {n_modes}"
-                )
-            flying = flying_aircraft(config, n_modes=6 + n_modes, lift=lift)
-            result = flight_flutter_sweep(flying, sweep)
-            rho = flying.air_density
-        else:
-            rho = SEA_LEVEL_DENSITY if rho is None else rho
-            model = build_aircraft(config)
-            wing = aeroelastic_wing(model, air_density=rho, n_modes=n_modes, lift=lift)
-            result = flutter_sweep(wing, sweep)
+        result = aircraft_flutter_sweep(
+            config,
+            np.linspace(start, stop, count),
+            n_modes=n_modes,
+            lift=lift,
+            air_density_kg_m3=rho,
+        )
+    rho = result.air_density
     n_tracked = result.eigenvalues.shape[1]
     summary = result.summary()
     if target is not None:

@@ -21,16 +21,21 @@ point re-trims the aircraft (:meth:`FlyingAircraft.state_matrix`).
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
 import scipy.linalg
 
 from fusevib.aero.flutter import FlutterResult, flutter_sweep, is_real_root
+from fusevib.aero.strip import LiftModel, aeroelastic_wing
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.validation import FloatArray
-from fusevib.flight.aircraft import N_RIGID, FlyingAircraft
+from fusevib.core.validation import FloatArray, as_enum, as_scalar
+from fusevib.flight.aircraft import N_RIGID, FlyingAircraft, flying_aircraft
 from fusevib.flight.modes import motion_states
+from fusevib.loads.aero import SEA_LEVEL_DENSITY
+from fusevib.structure.aircraft import AircraftConfig, SupportKind
+from fusevib.structure.fe.aircraft_model import build_aircraft
 
 
 class _ElasticFirst:
@@ -89,3 +94,71 @@ def flight_flutter_sweep(aircraft: FlyingAircraft, speeds_m_s: Any) -> FlutterRe
     if view.n_modes < 1:
         raise ValidationError("aircraft: expected elastic modes (rigid=False), got none")
     return flutter_sweep(view, speeds_m_s, diverged=view.diverged)
+
+
+def aircraft_flutter_sweep(
+    aircraft: AircraftConfig,
+    speeds_m_s: Any,
+    *,
+    n_modes: int = 8,
+    lift: LiftModel | str = LiftModel.WAGNER,
+    air_density_kg_m3: float | None = None,
+) -> FlutterResult:
+    """Sweep the airspeed of an aircraft as its configuration describes it.
+
+    A flying aircraft (``supports.kind`` FLIGHT with a ``flight`` condition) is re-trimmed at
+    each speed with its six rigid-body modes free, and ``n_modes`` elastic modes are tracked
+    (:func:`flight_flutter_sweep`). Any other aircraft's wing is swept on its supports with its
+    ``n_modes`` lowest structural modes (:func:`fusevib.aero.strip.aeroelastic_wing`,
+    :func:`fusevib.aero.flutter.flutter_sweep`).
+
+    Parameters
+    ----------
+    aircraft : AircraftConfig
+        With beam wings.
+    speeds_m_s : array_like, shape (n_speeds,)
+        Airspeeds (m/s), positive and strictly increasing, at least two.
+    n_modes : int, default 8
+        Modes tracked: elastic ones in flight, structural ones otherwise.
+    lift : LiftModel or str, default WAGNER
+        The wing's circulatory lift.
+    air_density_kg_m3 : float, optional
+        Air density (kg/m^3). Default: the ``flight`` condition's, else ISA sea level (1.225).
+
+    Returns
+    -------
+    FlutterResult
+
+    Raises
+    ------
+    ValidationError
+        If ``n_modes`` is outside what the model has, or another argument is out of range.
+    """
+    lift = as_enum(lift, LiftModel, "lift")
+    rho = (
+        None
+        if air_density_kg_m3 is None
+        else as_scalar(air_density_kg_m3, "air_density_kg_m3", positive=True, unit="kg/m^3")
+    )
+    if aircraft.supports.kind is SupportKind.FLIGHT and aircraft.flight is not None:
+        if rho is not None:
+            flight = dataclasses.replace(aircraft.flight, density_kg_m3=rho)
+            aircraft = dataclasses.replace(aircraft, flight=flight)
+        # flying_aircraft keeps the six rigid-body modes and at most n_dof - 1 modes in all
+        most = build_aircraft(aircraft).structural.n_dof - N_RIGID - 1
+        integer = isinstance(n_modes, int) and not isinstance(n_modes, bool)
+        if not integer or not 1 <= n_modes <= most:
+            raise ValidationError(
+                f"n_modes: expected an integer from 1 to {most} (elastic modes of the flying "
+                f"aircraft), got {n_modes!r}"
+            )
+        flying = flying_aircraft(aircraft, n_modes=N_RIGID + n_modes, lift=lift)
+        return flight_flutter_sweep(flying, speeds_m_s)
+    model = build_aircraft(aircraft)
+    wing = aeroelastic_wing(
+        model,
+        air_density=SEA_LEVEL_DENSITY if rho is None else rho,
+        n_modes=n_modes,
+        lift=lift,
+    )
+    return flutter_sweep(wing, speeds_m_s)
