@@ -131,8 +131,9 @@ def test_imu_reads_specific_force_and_rates(flown) -> None:
     ideal = record.open_circuit.select(flight.imu.names).values
     np.testing.assert_allclose(ideal, expected, rtol=0, atol=1e-12 * np.max(np.abs(expected)))
     noise = record.sensors.select(flight.imu.names).values - ideal
-    # 401 samples: the standard deviation's estimate scatters by 1 / sqrt(802) = 3.5 %: 20 %
-    np.testing.assert_allclose(noise.std(axis=0), flight.imu.noise_rms(0.01), rtol=0.2)
+    # A standard deviation from N white samples scatters by 1 / sqrt(2 N): four times that
+    scatter = 1.0 / np.sqrt(2.0 * noise.shape[0])
+    np.testing.assert_allclose(noise.std(axis=0), flight.imu.noise_rms(0.01), rtol=4 * scatter)
 
 
 def test_patches_are_recorded_through_the_chain(flown) -> None:
@@ -165,8 +166,10 @@ def test_tail_gauges_read_each_tail_s_root_moment_down_to_dc(flown) -> None:
     ideal = record.open_circuit.select(["M_HT", "M_VT"]).values
     noise = record.sensors.select(["M_HT", "M_VT"]).values - ideal
     assert np.all(np.std(ideal, axis=0) > 0.0)
-    # 401 samples of white noise: its std within 20 % of 1 % of the signals' std, mean 0
-    np.testing.assert_allclose(noise.std(), 0.01 * ideal.std(), rtol=0.2)
+    # N white samples: the std within four times its scatter 1 / sqrt(2 N) of 1 % of the
+    # signals' std, the mean within five standard errors of 0
+    scatter = 1.0 / np.sqrt(2.0 * noise.size)
+    np.testing.assert_allclose(noise.std(), 0.01 * ideal.std(), rtol=4 * scatter)
     assert abs(noise.mean()) < 5.0 * noise.std() / np.sqrt(noise.size)
 
 
