@@ -33,11 +33,11 @@ sensor sees), DC-coupled, noise 40 dB below their signal; a fuselage IMU at the 
 
 **What strain can and cannot see.** A strain sensor reads a load, and the aircraft's loads are
 its mass times its accelerations (Newton): the aerodynamic force is ``m f``, the specific force
-itself, so the wing and tail sensors can give ``f``. An angular rate is the time integral of the
-angular acceleration the loads give: its slow part, the aircraft turning with the air (rolling
-with a p gust, weathercocking into a v gust, the spiral and phugoid motions), loads nothing and
-strains nothing. Strain alone cannot predict the rates; gyros can. The chapter shows it with
-the sensor sets.
+itself, so the wing and tail sensors can give ``f``. A rate shows only through the loads it
+makes: a pitch rate through the tail's angle of attack and the load factor, the roll and yaw
+rates least, since rolling with a p gust or weathercocking into a v gust the aircraft turns
+with the air and strains nothing. Strain alone cannot predict those rates; gyros can. The
+chapter shows it with the sensor sets.
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ import numpy as np
 
 from fusevib.core.signals import TimeSignals
 from fusevib.flight.flutter import flight_flutter_sweep
-from fusevib.identification.estimator import SubspaceID
+from fusevib.identification.estimator import OrderLimitWarning, SubspaceID
 from fusevib.identification.subspace import StabilityWarning
 from fusevib.io.aircraft_file import read_aircraft
 from fusevib.loads.turbulence import Severity
@@ -96,8 +96,9 @@ SENSOR_SETS = (
 )
 #: The sensor set whose validation rows go to ``predictor.validation``: every sensor.
 CHOSEN_SET = "flap+chordwise+tails+imu"
-#: The predictor's fixed state order and (past = future) horizon in samples.
-ORDER, HORIZON = 20, 10
+#: The predictor's largest state order (the order itself is chosen on held-out training data,
+#: the estimator's default) and its (past = future) horizon in samples.
+MAX_ORDER, HORIZON = 20, 10
 #: The validation target (%): on each DOF of every record not trained on.
 TARGET_FIT_PERCENT = 90.0
 #: The root of every seed of the chapter (issue 18), and the roles mixed into it.
@@ -220,16 +221,28 @@ def _flutter(flight: FreeFlight, n_speeds: int) -> tuple[dict[str, Any], dict[st
 def fit_predictor(
     training: FreeFlightRecord, channels: tuple[str, ...], g: float, lead: int = 0
 ) -> FuselagePredictor:
-    """Fit one predictor (order :data:`ORDER`, horizon :data:`HORIZON`) on ``channels``.
+    """Fit one predictor (order chosen up to :data:`MAX_ORDER`, horizon :data:`HORIZON`).
+
+    The order is the estimator's default choice: the smallest whose simulation fit on the
+    last part of the training record is within a tolerance of the best order's (a fixed
+    order 20 overfits the strain sets' 80 inputs: fits on unseen records fall by tens of
+    points).
 
     ``lead`` samples ahead: ``y[k + lead]`` from the sensors up to ``k``.
     """
     estimator = SubspaceID(
-        order=ORDER, horizon=HORIZON, feedthrough=True, noise_model=False, stable=True
+        order="auto",
+        max_order=MAX_ORDER,
+        horizon=HORIZON,
+        feedthrough=True,
+        noise_model=False,
+        stable=True,
     )
     with warnings.catch_warnings():
         # The high-pass puts a pole at z = 1: candidates may reflect it (as in Chapter 5).
         warnings.simplefilter("ignore", StabilityWarning)
+        # An order at the cap is recorded in the metrics (``orders`` against ``max_order``).
+        warnings.simplefilter("ignore", OrderLimitWarning)
         return FuselagePredictor(estimator=estimator, lead_samples=lead).fit(
             training.sensors.select(channels), payload_motion(training, g)
         )
@@ -352,7 +365,7 @@ def run_study(
         },
         "flutter": flutter,
         "predictor": {
-            "order": ORDER,
+            "max_order": MAX_ORDER,
             "horizon": HORIZON,
             "orders": orders,
             "training": {"severity": "moderate", "duration_s": training_s, "seed": train_seed},
@@ -391,7 +404,7 @@ def run_in_flight(
     ChapterResult
     """
     metrics, data = run_study(
-        training_s=90.0 if quick else 120.0,
+        training_s=60.0 if quick else 120.0,
         test_s=20.0 if quick else 90.0,
         replicates=1 if quick else 2,
         n_speeds=6 if quick else 30,

@@ -214,7 +214,8 @@ def notes(metrics: dict[str, Any]) -> list[str]:
     chosen = predictor["chosen_set"]
     lowest = min(worst[chosen].values())
     out.append(
-        f"Predictor (order {predictor['order']}, horizon {predictor['horizon']}, trained on "
+        f"Predictor (order chosen on held-out training data up to {predictor['max_order']}, "
+        f"horizon {predictor['horizon']}, trained on "
         f"{predictor['training']['duration_s']:g} s of moderate turbulence, validated on "
         f"{len(next(iter(predictor['fit_percent'].values())))} records of "
         f"{predictor['test_duration_s']:g} s, light and moderate, other seeds; sensor noise "
@@ -239,11 +240,13 @@ def notes(metrics: dict[str, Any]) -> list[str]:
             + f" points over the flap patches alone; {_effect(chord_gain)}. The tail gauges see "
             "the tails' loads, the fin's side force above all: "
             + _gains(tail_gain)
-            + " points more. The strain sensors together give the specific forces (x "
-            f"{strain['x']:.1f} %, y {strain['y']:.1f} %, z {strain['z']:.1f} %) but not the "
-            f"rates (rx {strain['rx']:.1f} %, ry {strain['ry']:.1f} %, rz {strain['rz']:.1f} %): "
-            "a load is a mass times an acceleration, and a rate's slow part, the aircraft "
-            "turning with the air, loads and strains nothing. With the IMU's gyros added: "
+            + " points more. The strain sensors together: specific forces "
+            f"x {strain['x']:.1f} %, y {strain['y']:.1f} %, z {strain['z']:.1f} %; rates "
+            f"rx {strain['rx']:.1f} %, ry {strain['ry']:.1f} %, rz {strain['rz']:.1f} %. Strain "
+            "reads loads, and the loads are the aircraft's mass times its accelerations: a rate "
+            "shows only through the loads it makes, the roll and yaw rates least, since rolling "
+            "with a p gust or weathercocking into a v gust the aircraft turns with the air and "
+            "strains nothing. With the IMU's gyros added: "
             f"{_fits(gyros)}. The IMU alone: {_fits(imu)}; it measures the predicted quantities "
             "themselves, with its noise and bias, so at zero lead the predictor is a denoising "
             "filter of its readings." + _with_everything(predictor, imu)
