@@ -181,6 +181,8 @@ def test_tail_gauges_refuse_a_high_pass() -> None:
         TailGauges(chain=MeasurementChain(time_constant_s=10.0))
     with pytest.raises(ValidationError, match="chain: expected a MeasurementChain"):
         TailGauges(chain="dc")  # type: ignore[arg-type]
+    with pytest.raises(ValidationError, match="n_modes"):
+        FreeFlight(flown_aircraft(), n_modes=3)  # fewer than the six rigid-body modes
     with pytest.raises(ValidationError, match="tail_gauges: expected a TailGauges"):
         FreeFlight(flown_aircraft(), tail_gauges=MeasurementChain())  # type: ignore[arg-type]
 

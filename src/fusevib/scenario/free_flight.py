@@ -221,7 +221,8 @@ class FreeFlight:
     chain : MeasurementChain, default :data:`DEFAULT_CHAIN`
         The electronics after each patch; its seed is replaced by each flight's.
     n_modes : int, default 30
-        Structural modes of the flying aircraft's model.
+        Structural modes of the flying aircraft's model, its six rigid-body modes included
+        (at least 6).
 
     Examples
     --------
@@ -268,7 +269,8 @@ class FreeFlight:
             raise ValidationError(
                 f"chain: expected a MeasurementChain, got {type(self.chain).__name__}"
             )
-        as_count(self.n_modes, "n_modes", minimum=1)
+        # The six rigid-body motions are among the modes: fewer cannot fly.
+        as_count(self.n_modes, "n_modes", minimum=6)
 
     # ------------------------------------------------------------ sensors
     @cached_property
