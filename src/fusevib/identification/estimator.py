@@ -22,7 +22,7 @@ from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_count, as_enum, as_scalar
 from fusevib.identification.experiments import Experiments, as_experiments
 from fusevib.identification.hankel import GramBank
-from fusevib.identification.initial_state import estimate_initial_state
+from fusevib.identification.initial_state import fit_initial_state
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.projection import Projection, gram_bank, project
 from fusevib.identification.simulation import chunked_outputs, discrete_response
@@ -401,8 +401,7 @@ class SubspaceID(BaseEstimator):
                     )
                     for d, est in estimates.items():
                         model = StateSpaceModel(est.A, est.B, est.C, est.D, dt=1.0)
-                        x0 = estimate_initial_state(model, held_u, held_y)
-                        y_hat, _ = discrete_response(model, held_u, x0)
+                        _, y_hat = fit_initial_state(model, held_u, held_y)
                         fit = float(np.mean(fit_percent(held_y, y_hat)))
                         found[d] = fit if math.isfinite(fit) else -math.inf
             except (ModelError, np.linalg.LinAlgError):  # a candidate that cannot be realised

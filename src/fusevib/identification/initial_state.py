@@ -1,14 +1,97 @@
-"""Least-squares initial state of a discrete-time model for a given record."""
+"""Least-squares initial state of a discrete-time model for a given record.
+
+The simulated output is linear in the initial state: ``yhat(x0) = y_zero + F x0``, with
+``y_zero`` the response from rest and ``F[k] = C A^k`` the free response
+(:func:`free_response`). The ``x0`` that minimises ``||y - yhat(x0)||`` is a least-squares
+problem in ``n`` unknowns, and the fitted output follows from the same two pieces without a
+second simulation (:func:`fit_initial_state`).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from fusevib.core.recursion import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray
 from fusevib.identification.linalg import lstsq
 from fusevib.identification.simulation import discrete_response, io_arrays
+
+#: Samples per block of :func:`free_response`: ``C A^k`` by recursion up to it, then one
+#: matrix product per block (``C A^(j b + i) = (C A^i) (A^b)^j``).
+FREE_BLOCK = 1024
+
+
+def free_response(A: FloatArray, C: FloatArray, n_samples: int) -> FloatArray:
+    """Return ``C A^k`` for ``k = 0 .. n_samples - 1``: the outputs from each unit initial state.
+
+    The first block by the recursion ``C A^(k+1) = (C A^k) A``, the others as one product each
+    with the block's power of ``A``: ``n_samples p n^2`` multiply-adds, instead of ``n``
+    simulations of ``n_samples`` samples.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Discrete-time state matrix.
+    C : ndarray, shape (p, n)
+        Output matrix.
+    n_samples : int
+        Samples of the response.
+
+    Returns
+    -------
+    ndarray, shape (n_samples, p, n)
+        ``[k, j, r]``: output ``j`` at sample ``k`` from ``x0 = e_r``.
+    """
+    n, p = A.shape[0], C.shape[0]
+    out = np.empty((n_samples, p, n))
+    block = min(FREE_BLOCK, n_samples)
+    row = np.array(C, dtype=float)
+    for k in range(block):
+        out[k] = row
+        row = row @ A
+    if n_samples > block:
+        step = np.linalg.matrix_power(A, block)
+        power = step
+        head = out[:block].reshape(block * p, n)
+        with np.errstate(over="ignore", invalid="ignore"):  # an unstable model grows, as it does
+            for start in range(block, n_samples, block):
+                stop = min(start + block, n_samples)
+                count = stop - start
+                out[start:stop] = (head[: count * p] @ power).reshape(count, p, n)
+                power = power @ step
+    return out
+
+
+def fit_initial_state(
+    model: StateSpaceModel, u: ArrayInput, y: ArrayInput
+) -> tuple[FloatArray, FloatArray]:
+    """Return the least-squares initial state and the output simulated from it.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        Discrete-time model.
+    u : array_like, shape (n_samples, n_inputs)
+        Inputs.
+    y : array_like, shape (n_samples, n_outputs)
+        Measured outputs.
+
+    Returns
+    -------
+    x0 : ndarray, shape (n_states,)
+        The ``x0`` that minimises ``||y - yhat(x0)||``.
+    y_hat : ndarray, shape (n_samples, n_outputs)
+        ``yhat(x0)``: the response from rest plus the free response from ``x0``.
+    """
+    u_arr, y_arr = io_arrays(model, u, y)
+    y_zero, _ = discrete_response(model, u_arr)
+    N, p, n = u_arr.shape[0], model.n_outputs, model.n_states
+    if n == 0:
+        return np.zeros(0), y_zero
+    free = free_response(model.A, model.C, N)
+    x0 = lstsq(free.reshape(N * p, n), (y_arr - y_zero).reshape(-1))
+    y_hat: FloatArray = y_zero + free @ x0
+    return x0, y_hat
 
 
 def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput) -> FloatArray:
@@ -27,15 +110,4 @@ def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput)
     -------
     ndarray, shape (n_states,)
     """
-    u_arr, y_arr = io_arrays(model, u, y)
-    y_zero, _ = discrete_response(model, u_arr)
-    n, N = model.n_states, u_arr.shape[0]
-    # Free response to each unit initial state: x[k] = A^k e_r, y = C x.
-    free = np.empty((N, model.n_outputs, n))
-    for r in range(n):
-        x = propagate(model.A, np.zeros((N, n)), np.eye(n)[r])
-        free[:, :, r] = x @ model.C.T
-    regressor = free.reshape(N * model.n_outputs, n)
-    target = (y_arr - y_zero).reshape(-1)
-    x0 = lstsq(regressor, target)
-    return x0
+    return fit_initial_state(model, u, y)[0]

@@ -29,10 +29,9 @@ from fusevib.identification.estimator import (
     VALIDATION_TOLERANCE_PERCENT,
     SubspaceID,
 )
-from fusevib.identification.initial_state import estimate_initial_state
+from fusevib.identification.initial_state import fit_initial_state
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.pem import Criterion, refine
-from fusevib.identification.simulation import discrete_response
 from fusevib.identification.subspace import StabilityWarning
 
 
@@ -59,8 +58,7 @@ class RefinementChoice:
 def _held_out_fit(model: StateSpaceModel, u: FloatArray, y: FloatArray) -> float:
     try:
         with np.errstate(all="ignore"):
-            x0 = estimate_initial_state(model, u, y)
-            y_hat, _ = discrete_response(model, u, x0)
+            _, y_hat = fit_initial_state(model, u, y)
     except ModelError:  # the simulation overflowed: an unstable model fits nothing
         return -np.inf
     fit = float(np.mean(fit_percent(y, y_hat)))
