@@ -1,13 +1,7 @@
 import numpy as np
 import pytest
 
-from fusevib.core.recursion import (
-    BLOCK,
-    SHARED_BLOCK,
-    filter_shared_parts,
-    first_order_scan,
-    linear_scan,
-)
+from fusevib.core.recursion import BLOCK, filter_shared_parts, first_order_scan, linear_scan
 
 
 def loop(poles: np.ndarray, forcing: np.ndarray, initial: np.ndarray) -> np.ndarray:
@@ -130,31 +124,3 @@ def test_shared_filters_start_from_a_given_state():
         assert np.allclose(real_part, expected[:, q].real, rtol=0, atol=1e-12 * scale)
         assert imag_part is not None  # a complex start makes even a real pole's state complex
         assert np.allclose(imag_part, expected[:, q].imag, rtol=0, atol=1e-12 * scale)
-
-
-@pytest.mark.parametrize("n_samples", [SHARED_BLOCK, 40 * SHARED_BLOCK, 40 * SHARED_BLOCK + 7])
-@pytest.mark.parametrize("with_start", [False, True])
-def test_shared_filters_write_into_strided_slices(n_samples: int, with_start: bool) -> None:
-    # Given slices of a wider array (rows strided), the filters write there directly when the
-    # record is whole blocks, and copy there otherwise: the same values as the definition.
-    rng = np.random.default_rng(5)
-    u = rng.standard_normal((n_samples, 3))
-    initial = (
-        rng.standard_normal((POLES.size, 3)) + 1j * rng.standard_normal((POLES.size, 3))
-        if with_start
-        else None
-    )
-    expected = loop(
-        POLES,
-        np.repeat(u[:, None, :], POLES.size, axis=1),
-        np.zeros((POLES.size, 3)) if initial is None else initial,
-    )
-    wide = np.full((n_samples, 2 * POLES.size, 3), np.nan)
-    into = [(wide[:, 2 * q], wide[:, 2 * q + 1]) for q in range(POLES.size)]
-    scale = np.abs(expected).max()
-    for q, (real_part, imag_part) in enumerate(filter_shared_parts(POLES, u, initial, into=into)):
-        whole = n_samples % SHARED_BLOCK == 0
-        assert (real_part is into[q][0]) == whole  # written in place exactly when whole
-        np.testing.assert_allclose(real_part, expected[:, q].real, rtol=0, atol=1e-12 * scale)
-        if imag_part is not None:
-            np.testing.assert_allclose(imag_part, expected[:, q].imag, rtol=0, atol=1e-12 * scale)

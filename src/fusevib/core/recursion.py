@@ -17,7 +17,7 @@ Only powers up to ``lambda^L`` appear, so the result is exact to rounding for an
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -126,20 +126,8 @@ def first_order_scan(
 SHARED_BLOCK = 32
 
 
-def _blocked_view(dest: np.ndarray | None, n_blocks: int, block: int) -> np.ndarray | None:
-    """``dest`` (N, c) seen as (n_blocks, block, c) without a copy, or None if it cannot be."""
-    if dest is None or dest.shape[0] != n_blocks * block:
-        return None
-    view = dest.view()
-    view.shape = (n_blocks, block, dest.shape[1])  # raises rather than copy
-    return view
-
-
 def filter_shared_parts(
-    poles: ComplexArray,
-    u: np.ndarray,
-    initial: np.ndarray | None = None,
-    into: Sequence[tuple[np.ndarray, np.ndarray | None]] | None = None,
+    poles: ComplexArray, u: np.ndarray, initial: np.ndarray | None = None
 ) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
     """Filter the same real signals through every pole: ``(Re xi_q, Im xi_q)`` per pole, each (N, c).
 
@@ -158,10 +146,6 @@ def filter_shared_parts(
         Real signals fed to every recursion.
     initial : ndarray, shape (r, c), optional
         ``xi_q[0]`` (complex), e.g. the state a previous chunk of the same record ended in.
-    into : sequence of (ndarray, ndarray or None), optional
-        Per pole, where to write ``Re xi_q`` and ``Im xi_q`` (each (N, c), rows may be
-        strided, e.g. a slice of a wider array): when ``N`` is a whole number of blocks the
-        products write there directly and those arrays are yielded, saving a copy.
     """
     block = SHARED_BLOCK
     lam = np.asarray(poles, dtype=complex)
@@ -178,16 +162,9 @@ def filter_shared_parts(
         augmented[:, :block] = u_blocks
     for q, pole in enumerate(lam):
         is_complex = abs(pole.imag) > 0.0 or (start is not None and np.any(start[q].imag != 0))
-        target_re, target_im = into[q] if into is not None else (None, None)
-        dest_re = _blocked_view(target_re, n_blocks, block)
-        dest_im = _blocked_view(target_im, n_blocks, block) if is_complex else None
         if augmented is None:  # one block from rest
-            re = np.matmul(np.ascontiguousarray(T[q].real), u_blocks, out=dest_re)
-            im = (
-                np.matmul(np.ascontiguousarray(T[q].imag), u_blocks, out=dest_im)
-                if is_complex
-                else None
-            )
+            re = np.matmul(np.ascontiguousarray(T[q].real), u_blocks)  # (1, block, c)
+            im = np.matmul(np.ascontiguousarray(T[q].imag), u_blocks) if is_complex else None
         else:
             if n_blocks > 1:
                 last = np.matmul(T[q, -1], u_blocks)  # (blocks, c): each block's end from rest
@@ -203,21 +180,14 @@ def filter_shared_parts(
             augmented[:, block] = starts.real
             augmented[:, block + 1] = starts.imag
             p_re, p_im = powers[q].real[:, None], powers[q].imag[:, None]
-            re = np.matmul(np.concatenate([T[q].real, p_re, -p_im], axis=1), augmented, out=dest_re)
+            re = np.matmul(np.concatenate([T[q].real, p_re, -p_im], axis=1), augmented)
             im = (
-                np.matmul(np.concatenate([T[q].imag, p_im, p_re], axis=1), augmented, out=dest_im)
+                np.matmul(np.concatenate([T[q].imag, p_im, p_re], axis=1), augmented)
                 if is_complex
                 else None
             )
-        # The destinations themselves when the products wrote there, else the products.
-        flat_re = (
-            re.reshape(-1, c)[:n_samples] if target_re is None or dest_re is None else target_re
-        )
-        flat_im = None
-        if im is not None:
-            flat_im = (
-                im.reshape(-1, c)[:n_samples] if target_im is None or dest_im is None else target_im
-            )
+        flat_re = re.reshape(-1, c)[:n_samples]
+        flat_im = None if im is None else im.reshape(-1, c)[:n_samples]
         yield flat_re, flat_im
 
 

@@ -21,12 +21,7 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.core.recursion import (
-    MODAL_CONDITION_LIMIT,
-    SHARED_BLOCK,
-    filter_shared_parts,
-    propagate,
-)
+from fusevib.core.recursion import MODAL_CONDITION_LIMIT, filter_shared_parts, propagate
 from fusevib.core.validation import FloatArray
 from fusevib.identification.filtered_gram import FilteredGram
 
@@ -119,22 +114,15 @@ class ModalFilters:
         distinct = ~self.imaginary  # one filter per real pole and per complex pair
         lam = self.poles[distinct].astype(complex)
         after = np.empty((lam.size, u.shape[1]), dtype=complex)
-        # Where each pole's parts go: the filters write there directly when they can.
-        slots = np.flatnonzero(distinct)
-        paired = [s + 1 < self.imaginary.size and bool(self.imaginary[s + 1]) for s in slots]
-        into = [
-            (out[:, s], out[:, s + 1] if pair else None)
-            for s, pair in zip(slots, paired, strict=True)
-        ]
-        parts = filter_shared_parts(lam, u, carry, into=into)
-        for q, (real_part, imag_part) in enumerate(parts):
+        slot = 0
+        for q, (real_part, imag_part) in enumerate(filter_shared_parts(lam, u, carry)):
             last = real_part[-1] + (0.0 if imag_part is None else 1j * imag_part[-1])
             after[q] = lam[q] * last + u[-1]
-            dest_re, dest_im = into[q]
-            if real_part is not dest_re:
-                dest_re[:] = real_part
-            if dest_im is not None and imag_part is not dest_im:
-                dest_im[:] = 0.0 if imag_part is None else imag_part
+            out[:, slot] = real_part
+            slot += 1
+            if slot < self.imaginary.size and self.imaginary[slot]:  # the pair's Im signal
+                out[:, slot] = 0.0 if imag_part is None else imag_part
+                slot += 1
         return after
 
     def free_response(self, n_samples: int, offset: int = 0) -> FloatArray:
@@ -325,7 +313,6 @@ def _fit_simulation_each(
     UU = np.zeros((m, m))
     UY = np.zeros((m, p))
     chunk = max(MIN_CHUNK_SAMPLES, int(CHUNK_BYTES // (8 * n_sig * m_ext)))
-    chunk -= chunk % SHARED_BLOCK  # whole blocks: the filters write into S directly
     distinct = filters.poles[~filters.imaginary].astype(complex)
     for e, (u_all, y_all) in enumerate(zip(u, y, strict=True)):
         carry = None
