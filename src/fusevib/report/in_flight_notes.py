@@ -108,7 +108,8 @@ def _fits(values: dict[str, float]) -> str:
 
 
 def _gains(gains: dict[str, float]) -> str:
-    return ", ".join(f"{d} {gains[d]:+.1f}" for d in DOFS)
+    # ``or 0.0`` turns a rounded -0.0 into 0.0: "+0.0", not "-0.0"
+    return ", ".join(f"{d} {round(gains[d], 1) or 0.0:+.1f}" for d in DOFS)
 
 
 def _with_everything(predictor: dict[str, Any], imu: dict[str, float]) -> str:

@@ -152,8 +152,9 @@ CHAPTERS = (
         "The default UAV flying free (fusevib/io/flight.toml: tails, unsteady strip "
         "aerodynamics, gusts u, v, w and p): its flight modes, its gust response on all six "
         "fuselage DOF in light and moderate turbulence, its flutter boundary by the p method, "
-        "and the six-DOF predictor with each sensor set (flap patches, chordwise patches, a "
-        "fuselage IMU), validated on records it was not trained on.",
+        "and the six-DOF predictor with each sensor set (flap patches, chordwise patches, "
+        "tail root gauges, a fuselage IMU or its gyros), validated on records it was not "
+        "trained on.",
         run_in_flight,
         thesis=False,
     ),
