@@ -166,11 +166,11 @@ def test_tail_gauges_read_each_tail_s_root_moment_down_to_dc(flown) -> None:
     ideal = record.open_circuit.select(["M_HT", "M_VT"]).values
     noise = record.sensors.select(["M_HT", "M_VT"]).values - ideal
     assert np.all(np.std(ideal, axis=0) > 0.0)
-    # N white samples: the std within four times its scatter 1 / sqrt(2 N) of 1 % of the
-    # signals' std, the mean within five standard errors of 0
-    scatter = 1.0 / np.sqrt(2.0 * noise.size)
-    np.testing.assert_allclose(noise.std(), 0.01 * ideal.std(), rtol=4 * scatter)
-    assert abs(noise.mean()) < 5.0 * noise.std() / np.sqrt(noise.size)
+    # Each gauge its own amplifier: N white samples, the std within four times its scatter
+    # 1 / sqrt(2 N) of 1 % of that gauge's own std, the mean within five standard errors of 0
+    scatter = 1.0 / np.sqrt(2.0 * noise.shape[0])
+    np.testing.assert_allclose(noise.std(axis=0), 0.01 * ideal.std(axis=0), rtol=4 * scatter)
+    assert np.all(np.abs(noise.mean(axis=0)) < 5.0 * noise.std(axis=0) / np.sqrt(noise.shape[0]))
 
 
 def test_tail_gauges_refuse_a_high_pass() -> None:
@@ -181,6 +181,11 @@ def test_tail_gauges_refuse_a_high_pass() -> None:
         TailGauges(chain=MeasurementChain(time_constant_s=10.0))
     with pytest.raises(ValidationError, match="chain: expected a MeasurementChain"):
         TailGauges(chain="dc")  # type: ignore[arg-type]
+    from dataclasses import replace
+
+    tailless = replace(flown_aircraft(), horizontal_tail=None, vertical_tail=None)
+    with pytest.raises(ValidationError, match="tail_gauges: expected an aircraft with a"):
+        FreeFlight(tailless, tail_gauges=TailGauges())
     with pytest.raises(ValidationError, match="n_modes"):
         FreeFlight(flown_aircraft(), n_modes=3)  # fewer than the six rigid-body modes
     with pytest.raises(ValidationError, match="tail_gauges: expected a TailGauges"):

@@ -46,14 +46,14 @@ def free_response(A: FloatArray, C: FloatArray, n_samples: int) -> FloatArray:
     out = np.empty((n_samples, p, n))
     block = min(FREE_BLOCK, n_samples)
     row = np.array(C, dtype=float)
-    for k in range(block):
-        out[k] = row
-        row = row @ A
-    if n_samples > block:
-        step = np.linalg.matrix_power(A, block)
-        power = step
-        head = out[:block].reshape(block * p, n)
-        with np.errstate(over="ignore", invalid="ignore"):  # an unstable model grows, as it does
+    with np.errstate(over="ignore", invalid="ignore"):  # an unstable model grows, as it does
+        for k in range(block):
+            out[k] = row
+            row = row @ A
+        if n_samples > block:
+            step = np.linalg.matrix_power(A, block)
+            power = step
+            head = out[:block].reshape(block * p, n)
             for start in range(block, n_samples, block):
                 stop = min(start + block, n_samples)
                 count = stop - start

@@ -13,7 +13,7 @@ import numpy as np
 from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
-from fusevib.identification.initial_state import estimate_initial_state
+from fusevib.identification.initial_state import estimate_initial_state, fit_initial_state
 from fusevib.identification.simulation import discrete_response, io_arrays, predict_model
 
 
@@ -93,13 +93,18 @@ def compare(
         Estimate the initial state by least squares on this record (overrides ``x0``).
     """
     u_arr, y_arr = io_arrays(model, u, y)
-    if estimate_x0:
+    simulated: FloatArray | None = None
+    if estimate_x0 and steps is None:  # x0 and the simulation from it, from the same pieces
+        start, simulated = fit_initial_state(model, u_arr, y_arr)
+    elif estimate_x0:
         start = estimate_initial_state(model, u_arr, y_arr)
     elif x0 is not None:
         start = np.array(as_vector(x0, "x0", length=model.n_states))
     else:
         start = np.zeros(model.n_states)
-    if steps is None:
+    if simulated is not None:
+        y_hat = simulated
+    elif steps is None:
         y_hat, _ = discrete_response(model, u_arr, start)
     else:
         if model.K is None:

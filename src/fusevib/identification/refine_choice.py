@@ -59,7 +59,7 @@ def _held_out_fit(model: StateSpaceModel, u: FloatArray, y: FloatArray) -> float
     try:
         with np.errstate(all="ignore"):
             _, y_hat = fit_initial_state(model, u, y)
-    except ModelError:  # the simulation overflowed: an unstable model fits nothing
+    except (ModelError, np.linalg.LinAlgError):  # overflowed: an unstable model fits nothing
         return -np.inf
     fit = float(np.mean(fit_percent(y, y_hat)))
     return fit if np.isfinite(fit) else -np.inf

@@ -33,7 +33,8 @@ sensor sees), DC-coupled, noise 40 dB below their signal; a fuselage IMU at the 
 
 **What strain can and cannot see.** A strain sensor reads a load, and the aircraft's loads are
 its mass times its accelerations (Newton): the aerodynamic force is ``m f``, the specific force
-itself, so the wing and tail sensors can give ``f``. A rate shows only through the loads it
+itself, so the wing and tail sensors see ``f`` as far as they see the loads (the fuselage's own
+side force, for one, none of them sees). A rate shows only through the loads it
 makes: a pitch rate through the tail's angle of attack and the load factor, the roll and yaw
 rates least, since rolling with a p gust or weathercocking into a v gust the aircraft turns
 with the air and strains nothing. Strain alone cannot predict those rates; gyros can. The
@@ -225,7 +226,7 @@ def fit_predictor(
 
     The order is the estimator's default choice: the smallest whose simulation fit on the
     last part of the training record is within a tolerance of the best order's (a fixed
-    order 20 overfits the strain sets' 80 inputs: fits on unseen records fall by tens of
+    order 20 overfits the strain sets' 60 to 81 inputs: fits on unseen records fall by tens of
     points).
 
     ``lead`` samples ahead: ``y[k + lead]`` from the sensors up to ``k``.

@@ -123,13 +123,7 @@ def _with_everything(predictor: dict[str, Any], imu: dict[str, float]) -> str:
         f" Adding the {extra} strain channels to the IMU ({label(chosen)}): "
         + _gains(change)
         + " points"
-        + (
-            f"; the worst fit of {', '.join(lower)} drops by a point or more, as the predictor "
-            f"has {extra} more inputs to fit from the same {predictor['training']['duration_s']:g} "
-            "s of training"
-            if lower
-            else ""
-        )
+        + (f"; the worst fit of {', '.join(lower)} drops by a point or more" if lower else "")
         + "."
     )
 
@@ -239,15 +233,16 @@ def notes(metrics: dict[str, Any]) -> list[str]:
             "in-plane loads (drag, the lift's tilt, fore-aft and yaw inertia): "
             + _gains(chord_gain)
             + f" points over the flap patches alone; {_effect(chord_gain)}. The tail gauges see "
-            "the tails' loads, the fin's side force above all: "
+            "the tails' loads: "
             + _gains(tail_gain)
-            + " points more. The strain sensors together: specific forces "
+            + f" points over the wing patches; {_effect(tail_gain)}. The strain sensors together: "
+            "specific forces "
             f"x {strain['x']:.1f} %, y {strain['y']:.1f} %, z {strain['z']:.1f} %; rates "
             f"rx {strain['rx']:.1f} %, ry {strain['ry']:.1f} %, rz {strain['rz']:.1f} %. Strain "
             "reads loads, and the loads are the aircraft's mass times its accelerations: a rate "
-            "shows only through the loads it makes, the roll and yaw rates least, since rolling "
-            "with a p gust or weathercocking into a v gust the aircraft turns with the air and "
-            "strains nothing. With the IMU's gyros added: "
+            "shows only through the loads it makes, and rolling with a p gust or weathercocking "
+            "into a v gust the aircraft turns with the air and strains nothing. With the IMU's "
+            "gyros added: "
             f"{_fits(gyros)}. The IMU alone: {_fits(imu)}; it measures the predicted quantities "
             "themselves, with its noise and bias, so at zero lead the predictor is a denoising "
             "filter of its readings." + _with_everything(predictor, imu)
@@ -267,13 +262,12 @@ def notes(metrics: dict[str, Any]) -> list[str]:
                 text += (
                     f"; the strain sensors add {', '.join(f'{d} {gain[d]:+.1f}' for d in up)} points"
                     if up
-                    else "; the strain sensors add nothing"
+                    else "; the strain sensors add less than a point to each"
                 )
             parts.append(text)
         out.append(
             "The cost of a lead time (predicting t + lead to cover a mount's latency; "
             f"{leads[0]['case']}): " + "; ".join(parts) + ". At zero lead the IMU reads what is "
-            "predicted; ahead of time it must extrapolate, and the wings and tails strain as the "
-            "gust loads arrive, before the fuselage has moved."
+            "predicted; ahead of time every set must extrapolate."
         )
     return out

@@ -14,14 +14,15 @@ open-circuit voltages of the sensors on the wings:
   (:func:`~fusevib.sensing.piezo.wing_chordwise_voltages`), ``V_RLE<i>``, ``V_RTE<i>``,
   ``V_LLE<i>``, ``V_LTE<i>``;
 - optionally a root bending-moment gauge on each tail (:class:`~fusevib.sensing.tail_gauge.TailGauges`),
-  ``M_HT``, ``M_VT`` (N m), each tail's load from the flying model times its moment arm;
+  ``M_HT``, ``M_VT`` (N m), each tail's load from the flying model times its moment arm, each
+  through its own DC-coupled chain (noise relative to its own signal);
 - optionally a fuselage IMU (:class:`~fusevib.sensing.imu.Imu`), whose ideal readings are a
   matrix times the fuselage outputs (:meth:`~fusevib.sensing.imu.Imu.readings_matrix`).
 
 :meth:`FreeFlight.fly` draws the turbulence, simulates the system and records the sensors: the
 patch voltages through the measurement chain (high-pass, gain, noise relative to each group's
-own voltages, flap and chordwise apart, as each group has its own amplifiers), the tail gauges
-through their own DC-coupled chain, the IMU with its datasheet noise and bias.
+own voltages, flap and chordwise apart, as each group has its own amplifiers), each tail gauge
+through its own DC-coupled chain, the IMU with its datasheet noise and bias.
 
 Simulation. The system is discretised exactly for gusts held over each sample (zero-order hold,
 ``Phi = expm(A dt)``, :func:`fusevib.analysis.transient.discretize`), then run by
@@ -271,6 +272,11 @@ class FreeFlight:
             )
         # The six rigid-body motions are among the modes: fewer cannot fly.
         as_count(self.n_modes, "n_modes", minimum=6)
+        if self.tail_gauges is not None and not self._tails:
+            raise ValidationError(
+                "tail_gauges: expected an aircraft with a horizontal tail or a fin to carry "
+                "them, got one with neither"
+            )
 
     # ------------------------------------------------------------ sensors
     @cached_property
@@ -472,8 +478,8 @@ class FreeFlight:
         groups = [(0, n_flap, self.chain)]
         if n_patch > n_flap:
             groups.append((n_flap, n_patch, self.chain))
-        if self.tail_gauges is not None:
-            groups.append((n_patch, n_gauge, self.tail_gauges.chain))
+        if self.tail_gauges is not None:  # each bridge has its own amplifier and noise
+            groups += [(k, k + 1, self.tail_gauges.chain) for k in range(n_patch, n_gauge)]
         for j, (a, b, electronics) in enumerate(groups):
             chain = replace(
                 electronics,

@@ -1,10 +1,12 @@
 """Load gauges at the tails' roots: strain-gauge bridges that read each tail's bending moment.
 
 The wing's patches see the wing's loads; the tails carry the rest of the aircraft's
-aerodynamic pitching and yawing moment, and the fin nearly all of its side force. A strain-
+aerodynamic pitching and yawing moment, and the fin most of its side force (the fuselage's
+side force, the rest, no sensor here sees). A strain-
 gauge bridge at a tail's root (a foil-gauge bridge down to DC,
 :class:`~fusevib.sensing.strain_gauge.StrainGaugeBridge`) is calibrated, as load gauges are,
-in the root bending moment ``M`` (N m) it reads. The tails of the flying aircraft are rigid
+in the root bending moment ``M`` (N m) it reads (the chain's volts are newton metres here:
+its gain is the calibration, 1 by default). The tails of the flying aircraft are rigid
 and massless (:mod:`fusevib.flight.aircraft`) and their lift is the quasi-steady strip lift,
 uniform over the span (strip theory, no tip loss), so
 
@@ -64,7 +66,20 @@ class TailGauges:
 
     @staticmethod
     def names(tails: tuple[str, ...]) -> tuple[str, ...]:
-        """Return the gauges' channels (``M_HT``, ``M_VT``) for the tails present, in order."""
+        """Return the gauges' channels (``M_HT``, ``M_VT``) for the tails present, in order.
+
+        Parameters
+        ----------
+        tails : tuple of str
+            ``"horizontal_tail"`` and/or ``"vertical_tail"``.
+
+        Returns
+        -------
+        tuple of str
+        """
+        unknown = [tail for tail in tails if tail not in GAUGE_NAMES]
+        if unknown:
+            raise ValidationError(f"tails: expected {' or '.join(GAUGE_NAMES)}, got {unknown[0]!r}")
         return tuple(GAUGE_NAMES[tail] for tail in tails)
 
     @staticmethod
@@ -87,10 +102,9 @@ class TailGauges:
         arms = []
         for tail in tails:
             surface = getattr(aircraft, tail, None)
-            if tail not in GAUGE_NAMES or surface is None:
-                raise ValidationError(
-                    f"tails: expected tails of the aircraft ({', '.join(GAUGE_NAMES)}), "
-                    f"got {tail!r}"
-                )
+            if tail not in GAUGE_NAMES:
+                raise ValidationError(f"tails: expected {' or '.join(GAUGE_NAMES)}, got {tail!r}")
+            if surface is None:
+                raise ValidationError(f"tails: the aircraft has no {tail}")
             arms.append(ARM_PER_SPAN[tail] * surface.span_m)
         return np.asarray(arms, dtype=float)
