@@ -93,25 +93,23 @@ def compare(
         Estimate the initial state by least squares on this record (overrides ``x0``).
     """
     u_arr, y_arr = io_arrays(model, u, y)
-    simulated: FloatArray | None = None
+    if steps is not None and model.K is None:
+        raise ValidationError(
+            "steps: k-step prediction needs a model with an innovation gain K; this one has none"
+        )
     if estimate_x0 and steps is None:  # x0 and the simulation from it, from the same pieces
-        start, simulated = fit_initial_state(model, u_arr, y_arr)
-    elif estimate_x0:
-        start = estimate_initial_state(model, u_arr, y_arr)
-    elif x0 is not None:
-        start = np.array(as_vector(x0, "x0", length=model.n_states))
+        start, y_hat = fit_initial_state(model, u_arr, y_arr)
     else:
-        start = np.zeros(model.n_states)
-    if simulated is not None:
-        y_hat = simulated
-    elif steps is None:
-        y_hat, _ = discrete_response(model, u_arr, start)
-    else:
-        if model.K is None:
-            raise ValidationError(
-                "steps: k-step prediction needs a model with an innovation gain K; this one has none"
-            )
-        y_hat = predict_model(model, u_arr, y_arr, steps, start)
+        if estimate_x0:
+            start = estimate_initial_state(model, u_arr, y_arr)
+        elif x0 is not None:
+            start = np.array(as_vector(x0, "x0", length=model.n_states))
+        else:
+            start = np.zeros(model.n_states)
+        if steps is None:
+            y_hat, _ = discrete_response(model, u_arr, start)
+        else:
+            y_hat = predict_model(model, u_arr, y_arr, steps, start)
     fits = fit_percent(y_arr, y_hat)
     return Comparison(
         fit_percent={name: float(f) for name, f in zip(model.output_names, fits, strict=True)},

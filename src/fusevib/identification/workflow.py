@@ -266,13 +266,13 @@ def predict_signals(
         The simulated outputs on the record's time (s), in the model's output units.
     """
     u, _ = _model_data(stored, signals, source)
-    x0 = stored.x0
-    if estimate_x0:
-        from fusevib.identification.initial_state import estimate_initial_state
+    if estimate_x0:  # x0 and the simulation from it, from the same pieces
+        from fusevib.identification.initial_state import fit_initial_state
 
         y = columns(signals, stored.model.output_names, "estimate_x0 (outputs)", source)
-        x0 = estimate_initial_state(stored.model, u, y)
-    y_hat, _ = discrete_response(stored.model, u, x0)
+        _, y_hat = fit_initial_state(stored.model, u, y)
+    else:
+        y_hat, _ = discrete_response(stored.model, u, stored.x0)
     return TimeSignals(
         time=signals.time,
         values=y_hat,
