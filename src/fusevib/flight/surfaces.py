@@ -190,22 +190,22 @@ class TailSurface:
         return np.asarray(self.surface.position_m, dtype=float)
 
 
+#: Each tail's lift direction at trim (FE axes): up for the horizontal tail, sideways for the fin.
+TAIL_NORMALS = {"horizontal_tail": (0.0, 0.0, 1.0), "vertical_tail": (0.0, 1.0, 0.0)}
+
+
 def tail_surfaces(model: AircraftModel) -> tuple[TailSurface, ...]:
     """Return the horizontal tail and the fin of ``model.config`` that are there, in that order."""
     config = model.config
     tails = []
-    for name, surface, normal in (
-        ("horizontal_tail", config.horizontal_tail, (0.0, 0.0, 1.0)),
-        ("vertical_tail", config.vertical_tail, (0.0, 1.0, 0.0)),
-    ):
-        if surface is None:
-            continue
+    for name in config.tail_names:
+        surface = getattr(config, name)
         position = np.asarray(surface.position_m, dtype=float)
         tails.append(
             TailSurface(
                 name=name,
                 surface=surface,
-                normal=np.asarray(normal),
+                normal=np.asarray(TAIL_NORMALS[name]),
                 reading=rigid_reading(model, position),
             )
         )

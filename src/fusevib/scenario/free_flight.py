@@ -272,7 +272,7 @@ class FreeFlight:
             )
         # The six rigid-body motions are among the modes: fewer cannot fly.
         as_count(self.n_modes, "n_modes", minimum=6)
-        if self.tail_gauges is not None and not self._tails:
+        if self.tail_gauges is not None and not self.aircraft.tail_names:
             raise ValidationError(
                 "tail_gauges: expected an aircraft with a horizontal tail or a fin to carry "
                 "them, got one with neither"
@@ -300,15 +300,7 @@ class FreeFlight:
         """The tail gauges' channels, ``M_HT``, ``M_VT`` (those of the tails present)."""
         if self.tail_gauges is None:
             return ()
-        return self.tail_gauges.names(self._tails)
-
-    @cached_property
-    def _tails(self) -> tuple[str, ...]:
-        return tuple(
-            name
-            for name in ("horizontal_tail", "vertical_tail")
-            if getattr(self.aircraft, name) is not None
-        )
+        return self.tail_gauges.names(self.aircraft.tail_names)
 
     @cached_property
     def sensor_names(self) -> tuple[str, ...]:
@@ -353,8 +345,8 @@ class FreeFlight:
         units = [system.output_units[k] for k in rows]
         out = list(_fuselage_outputs()) + list(self.patch_names)
         if self.tail_gauges is not None:
-            loads = [names.index(f"N.{tail}") for tail in self._tails]
-            arms = self.tail_gauges.moment_arms_m(self.aircraft, self._tails)[:, None]
+            loads = [names.index(f"N.{tail}") for tail in self.aircraft.tail_names]
+            arms = self.tail_gauges.moment_arms_m(self.aircraft, self.aircraft.tail_names)[:, None]
             C = np.vstack([C, arms * system.C[loads]])
             D = np.vstack([D, arms * system.D[loads]])
             out += self.gauge_names

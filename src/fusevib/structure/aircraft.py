@@ -312,6 +312,14 @@ class AircraftConfig:
     rayleigh: tuple[float, float] | None = None
     horizontal_tail: LiftingSurface | None = None
     vertical_tail: LiftingSurface | None = None
+
+    @property
+    def tail_names(self) -> tuple[str, ...]:
+        """The tails present, ``"horizontal_tail"`` then ``"vertical_tail"`` (field names)."""
+        return tuple(
+            name for name in ("horizontal_tail", "vertical_tail") if getattr(self, name) is not None
+        )
+
     flight: FlightCondition | None = None
 
     def modal_damping(self, omega_rad_s: np.ndarray) -> np.ndarray:
