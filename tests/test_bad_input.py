@@ -1156,6 +1156,18 @@ CASES += [
         r"--density: expected a positive number, got -1\.0 kg/m\^3",
     ),
     Case(
+        "A-flutter-altitude-above-isa",
+        "flutter flight.toml --speeds 10:20:2 --altitude 3e4",
+        USAGE,
+        r"--altitude: expected a geometric altitude from 0 to 20000 m",
+    ),
+    Case(
+        "A-flutter-altitude-nan",
+        "flutter flight.toml --speeds 10:20:2 --altitude nan",
+        USAGE,
+        r"--altitude: expected a (finite )?(real )?number",
+    ),
+    Case(
         "A-flutter-speeds-backwards",
         "flutter flight.toml --speeds 20:10:2",
         USAGE,
