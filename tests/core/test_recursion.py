@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from fusevib.core.recursion import BLOCK, filter_shared_parts, first_order_scan, linear_scan
+from fusevib.core.recursion import BLOCK, filter_shared_into, first_order_scan, linear_scan
 
 
 def loop(poles: np.ndarray, forcing: np.ndarray, initial: np.ndarray) -> np.ndarray:
@@ -17,6 +17,16 @@ def loop(poles: np.ndarray, forcing: np.ndarray, initial: np.ndarray) -> np.ndar
 POLES = np.array([0.9999 * np.exp(0.03j), 0.98 * np.exp(0.5j), 0.5, -0.3, 0.0])
 
 
+def filter_parts(poles, u, initial=None, imaginary=None):
+    """filter_shared_into on time-first ``u`` (N, c): each pole's (Re, Im) time-first, and the end."""
+    imaginary = [True] * poles.size if imaginary is None else imaginary
+    real = [np.empty(u.T.shape) for _ in poles]
+    imag = [np.empty(u.T.shape) if keep else None for keep in imaginary]
+    after = filter_shared_into(poles, np.ascontiguousarray(u.T), real, imag, initial)
+    parts = [(re.T, None if im is None else im.T) for re, im in zip(real, imag, strict=True)]
+    return parts, after
+
+
 @pytest.mark.parametrize("n_samples", [1, 2, BLOCK - 1, BLOCK, BLOCK + 1, 3 * BLOCK**2 + 5])
 def test_scan_equals_the_sample_by_sample_recursion(
     n_samples: int, rng: np.random.Generator
@@ -27,17 +37,24 @@ def test_scan_equals_the_sample_by_sample_recursion(
     got = first_order_scan(POLES, forcing, initial)
     assert got.shape == expected.shape
     assert np.allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
-    parts = filter_shared_parts(POLES, forcing[:, 0, :])
+    parts, after = filter_parts(POLES, forcing[:, 0, :], imaginary=list(POLES.imag != 0))
     shared_forcing = np.repeat(forcing[:, :1, :], POLES.size, axis=1)
     expected_shared = loop(POLES, shared_forcing, np.zeros((POLES.size, 3)))
+    following = POLES[:, None] * expected_shared[-1] + forcing[-1, 0]  # xi[N]
     scale = max(np.abs(expected_shared).max(), 1.0)
     for q, (real_part, imag_part) in enumerate(parts):
         assert np.allclose(real_part, expected_shared[:, q].real, rtol=0, atol=1e-12 * scale)
-        if POLES[q].imag == 0:
-            assert imag_part is None
-        else:
+        if POLES[q].imag != 0:
             assert imag_part is not None
             assert np.allclose(imag_part, expected_shared[:, q].imag, rtol=0, atol=1e-12 * scale)
+    assert np.allclose(after, following, rtol=0, atol=1e-12 * scale)
+
+
+def test_shared_filters_refuse_an_output_they_cannot_write_into():
+    u = np.zeros((3, 40))
+    strided = np.zeros((40, 3)).T  # the right shape, but not C-contiguous
+    with pytest.raises(ValueError, match=r"out_real: expected C-contiguous arrays of shape"):
+        filter_shared_into(np.array([0.5]), u, [strided], [None])
 
 
 def test_two_dimensional_forcing_keeps_its_shape(rng: np.random.Generator) -> None:
@@ -120,7 +137,9 @@ def test_shared_filters_start_from_a_given_state():
     shared = np.repeat(forcing, POLES.size, axis=1)
     expected = loop(POLES, shared, initial)
     scale = np.abs(expected).max()
-    for q, (real_part, imag_part) in enumerate(filter_shared_parts(POLES, forcing[:, 0], initial)):
+    parts, after = filter_parts(POLES, forcing[:, 0], initial)
+    for q, (real_part, imag_part) in enumerate(parts):
         assert np.allclose(real_part, expected[:, q].real, rtol=0, atol=1e-12 * scale)
         assert imag_part is not None  # a complex start makes even a real pole's state complex
         assert np.allclose(imag_part, expected[:, q].imag, rtol=0, atol=1e-12 * scale)
+    assert np.allclose(after, POLES[:, None] * expected[-1] + forcing[-1, 0], atol=1e-12 * scale)

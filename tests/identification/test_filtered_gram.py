@@ -44,12 +44,12 @@ def _direct_and_stein(poles, lengths, chunk, rng, coloured=False):
         carry = None
         for start in range(0, n_samples, chunk):
             ue = u_all[start : start + chunk]
-            S = np.zeros((ue.shape[0], n_sig, m_ext))
-            carry = filters.signals(ue, S[:, :, :m], carry)
-            S[:, :, m + e] = filters.free_response(ue.shape[0], offset=start)
-            flat = S.reshape(ue.shape[0], -1)
+            S = np.zeros((n_sig, m_ext, ue.shape[0]))
+            carry = filters.signals(ue, S[:, :m], carry)
+            S[:, m + e] = filters.free_response(ue.shape[0], offset=start).T
+            flat = S.reshape(-1, ue.shape[0])
             gram.add(flat, ue)
-            direct += flat.T @ flat
+            direct += flat @ flat.T
             UU += ue.T @ ue
         first = np.zeros((distinct.size, m_ext), dtype=complex)
         last = np.zeros((distinct.size, m_ext), dtype=complex)

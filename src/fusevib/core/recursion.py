@@ -17,7 +17,7 @@ Only powers up to ``lambda^L`` appear, so the result is exact to rounding for an
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,75 +120,93 @@ def first_order_scan(
     return out[:, :, 0] if squeeze else out
 
 
-#: Samples per block of :func:`filter_shared_parts`: many channels share each pole there, so
+#: Samples per block of :func:`filter_shared_into`: many channels share each pole there, so
 #: the in-block product (``2 SHARED_BLOCK`` flops per sample, channel and pole part) dominates
 #: and a shorter block than :data:`BLOCK` is faster (measured 1.8x at 54,000 x 62, 5 poles).
 SHARED_BLOCK = 32
 
 
-def filter_shared_parts(
-    poles: ComplexArray, u: np.ndarray, initial: np.ndarray | None = None
-) -> Iterator[tuple[np.ndarray, np.ndarray | None]]:
-    """Filter the same real signals through every pole: ``(Re xi_q, Im xi_q)`` per pole, each (N, c).
+def filter_shared_into(
+    poles: ComplexArray,
+    u: np.ndarray,
+    out_real: Sequence[np.ndarray],
+    out_imag: Sequence[np.ndarray | None],
+    initial: np.ndarray | None = None,
+) -> ComplexArray:
+    """Filter the same real signals through every pole, channels first, into given arrays.
 
-    The poles' parts are yielded one at a time, so that only one pole's output is in memory.
-
-    ``xi_q[k+1] = poles_q xi_q[k] + u[k]``, ``xi_q[0] = initial[q]`` (zero by default). Real
-    signals through complex poles need only real matrix products (batched over blocks, so the
-    result comes out time-first), and no complex array of the full size is formed. ``Im xi_q``
-    is ``None`` for a real pole with a real initial state.
+    ``xi_q[k+1] = poles_q xi_q[k] + u[:, k]``, ``xi_q[0] = initial[q]`` (zero by default);
+    ``Re xi_q`` goes to ``out_real[q]`` and ``Im xi_q`` to ``out_imag[q]``. With the channels
+    first, every block of ``SHARED_BLOCK`` samples of every channel is one row of a single
+    real matrix product per pole part, ``[u_block, Re s, Im s] [T; p]^T`` (the in-block
+    Toeplitz response plus the block start ``s``'s free response), which writes straight into
+    the caller's array: no complex array of the full size and no copy.
 
     Parameters
     ----------
     poles : ndarray, shape (r,)
         One pole per recursion.
-    u : ndarray, shape (N, c)
-        Real signals fed to every recursion.
+    u : ndarray, shape (c, N)
+        Real signals fed to every recursion, channels first.
+    out_real : sequence of r ndarrays, shape (c, N) each
+        Receive ``Re xi_q``. Each must be C-contiguous (a view of rows of a larger array is).
+    out_imag : sequence of r ndarrays (c, N) or None
+        Receive ``Im xi_q``; ``None`` for a real pole, whose state is real from a real start
+        (an imaginary part of ``initial[q]`` is then dropped).
     initial : ndarray, shape (r, c), optional
         ``xi_q[0]`` (complex), e.g. the state a previous chunk of the same record ended in.
+
+    Returns
+    -------
+    ndarray, shape (r, c), complex
+        ``xi_q[N]``: the state after the last sample, to start the next chunk from.
     """
-    block = SHARED_BLOCK
+    L = SHARED_BLOCK
     lam = np.asarray(poles, dtype=complex)
-    u_blocks, n_samples = _blocks(np.asarray(u, dtype=float), block)  # (blocks, block, c)
-    n_blocks, _, c = u_blocks.shape
-    T = _toeplitz(lam, block)
-    powers = lam[:, None] ** np.arange(block)[None, :]  # (r, block)
-    start = None if initial is None else np.asarray(initial, dtype=complex)
-    # Each block's start state rides in two extra rows under its inputs, so that the in-block
-    # response and the start state's free response come out of one product per part:
-    # Re xi = [Re T | Re p | -Im p] [u; Re s; Im s], Im xi = [Im T | Im p | Re p] [u; Re s; Im s].
-    augmented = np.empty((n_blocks, block + 2, c)) if n_blocks > 1 or start is not None else None
-    if augmented is not None:
-        augmented[:, :block] = u_blocks
-    for q, pole in enumerate(lam):
-        is_complex = abs(pole.imag) > 0.0 or (start is not None and np.any(start[q].imag != 0))
-        if augmented is None:  # one block from rest
-            re = np.matmul(np.ascontiguousarray(T[q].real), u_blocks)  # (1, block, c)
-            im = np.matmul(np.ascontiguousarray(T[q].imag), u_blocks) if is_complex else None
-        else:
-            if n_blocks > 1:
-                last = np.matmul(T[q, -1], u_blocks)  # (blocks, c): each block's end from rest
-                ends = pole * last + u_blocks[:, -1]  # state right after each block
-                starts = first_order_scan(
-                    np.array([pole**block]),
-                    ends[:, None, :],
-                    None if start is None else start[q][None, :],
-                )[:, 0, :]
+    r = lam.size
+    c, n_samples = u.shape
+    for name, targets in (("out_real", out_real), ("out_imag", out_imag)):
+        for target in targets:
+            if target is not None and (target.shape != u.shape or not target.flags.c_contiguous):
+                raise ValueError(
+                    f"{name}: expected C-contiguous arrays of shape {u.shape}, got one of "
+                    f"shape {target.shape}"
+                )
+    blocks = -(-n_samples // L)
+    padded = np.zeros((c, blocks * L))
+    padded[:, :n_samples] = u
+    rows = padded.reshape(c * blocks, L)  # row (channel, block): that block's samples
+    # State right after each block from a zero start, sum_l lam^(L-1-l) u[l], for every pole
+    # at once; then the block starts s[b+1] = lam^L s[b] + end[b], scanned one level up.
+    weights = lam[:, None] ** (L - 1 - np.arange(L))[None, :]  # (r, L)
+    ends = rows @ np.concatenate([weights.real, weights.imag]).T  # (c * blocks, 2 r)
+    ends_c = (ends[:, :r] + 1j * ends[:, r:]).reshape(c, blocks, r).transpose(1, 2, 0)
+    starts = first_order_scan(
+        lam**L, ends_c, None if initial is None else np.asarray(initial, dtype=complex)
+    )  # (blocks, r, c); starts[0] = initial
+    augmented = np.empty((c, blocks, L + 2))
+    augmented[:, :, :L] = padded.reshape(c, blocks, L)
+    flat = augmented.reshape(c * blocks, L + 2)
+    T = _toeplitz(lam, L)  # (r, L, L)
+    powers = lam[:, None] ** np.arange(L)[None, :]  # (r, L)
+    after = np.empty((r, c), dtype=complex)
+    for q in range(r):
+        augmented[:, :, L] = starts[:, q].real.T
+        augmented[:, :, L + 1] = starts[:, q].imag.T
+        p_re, p_im = powers[q].real[:, None], powers[q].imag[:, None]
+        parts = [(out_real[q], np.concatenate([T[q].real, p_re, -p_im], axis=1))]
+        imag_target = out_imag[q]
+        if imag_target is not None:
+            parts.append((imag_target, np.concatenate([T[q].imag, p_im, p_re], axis=1)))
+        last = np.zeros(c, dtype=complex)
+        for k, (target, M) in enumerate(parts):
+            if blocks * L == n_samples:
+                np.matmul(flat, M.T, out=target.reshape(c * blocks, L))
             else:
-                assert start is not None
-                starts = start[q][None, :]
-            augmented[:, block] = starts.real
-            augmented[:, block + 1] = starts.imag
-            p_re, p_im = powers[q].real[:, None], powers[q].imag[:, None]
-            re = np.matmul(np.concatenate([T[q].real, p_re, -p_im], axis=1), augmented)
-            im = (
-                np.matmul(np.concatenate([T[q].imag, p_im, p_re], axis=1), augmented)
-                if is_complex
-                else None
-            )
-        flat_re = re.reshape(-1, c)[:n_samples]
-        flat_im = None if im is None else im.reshape(-1, c)[:n_samples]
-        yield flat_re, flat_im
+                target[:] = (flat @ M.T).reshape(c, blocks * L)[:, :n_samples]
+            last += target[:, -1] * (1j if k else 1.0)
+        after[q] = lam[q] * last + u[:, -1]
+    return after
 
 
 def linear_scan(

@@ -57,10 +57,14 @@ class FilteredGram:
     n_columns : int
         Columns per signal, ``m`` plus one per experiment whose initial state is estimated
         (those columns carry the free response ``lambda^k`` and no input).
+    n_outputs : int, default 0
+        Outputs ``p`` whose cross-products with the signals, :attr:`SY`, are summed too.
     """
 
-    def __init__(self, filters: ModalFilters, n_inputs: int, n_columns: int) -> None:
-        self.m, self.m_ext = n_inputs, n_columns
+    def __init__(
+        self, filters: ModalFilters, n_inputs: int, n_columns: int, n_outputs: int = 0
+    ) -> None:
+        self.m, self.m_ext, self.p = n_inputs, n_columns, n_outputs
         distinct = np.flatnonzero(~filters.imaginary)  # slot of each pole's real part
         self.slots = distinct
         self.poles: ComplexArray = filters.poles[distinct].astype(complex)
@@ -79,7 +83,8 @@ class FilteredGram:
             (q, r) for q in range(lam.size) for r in range(q, lam.size) if near[q, r] < STEIN_MARGIN
         ]
         self._blocks: dict[tuple[int, int], FloatArray] = {}
-        self.SU: FloatArray = np.zeros((self.n_signals * n_columns, n_inputs))
+        #: ``sum s [u, y]^T``: the signals' cross-products with the inputs, then the outputs.
+        self.SZ: FloatArray = np.zeros((self.n_signals * n_columns, n_inputs + n_outputs))
         self._ends: list[tuple[ComplexArray, ComplexArray]] = []
 
     def _columns(self, q: int) -> slice:
@@ -87,19 +92,31 @@ class FilteredGram:
         start = int(self.slots[q]) * self.m_ext
         return slice(start, start + width * self.m_ext)
 
-    def add(self, flat: FloatArray, u: FloatArray) -> None:
-        """Add one chunk of filtered signals and the inputs that drove them.
+    @property
+    def SU(self) -> FloatArray:
+        """``sum s u^T``, shape (n_signals * n_columns, n_inputs)."""
+        return self.SZ[:, : self.m]
+
+    @property
+    def SY(self) -> FloatArray:
+        """``sum s y^T``, shape (n_signals * n_columns, n_outputs)."""
+        return self.SZ[:, self.m :]
+
+    def add(self, signals: FloatArray, z: FloatArray) -> None:
+        """Add one chunk of filtered signals, the inputs that drove them and the outputs.
 
         Parameters
         ----------
-        flat : ndarray, shape (n_samples, n_signals * n_columns)
-            Filtered signals, column ``s * n_columns + i`` for signal ``s`` and column ``i``.
-        u : ndarray, shape (n_samples, n_inputs)
-            The inputs of the same samples.
+        signals : ndarray, shape (n_signals * n_columns, n_samples)
+            Filtered signals, channels first: row ``s * n_columns + i`` for signal ``s`` and
+            column ``i``.
+        z : ndarray, shape (n_samples, n_inputs + n_outputs)
+            The inputs of the same samples, then the outputs: one product serves both (a
+            product with the few outputs alone is nearly as slow as with every input).
         """
-        self.SU += flat.T @ u
+        self.SZ += signals @ z
         for q, r in self.direct:
-            block = flat[:, self._columns(q)].T @ flat[:, self._columns(r)]
+            block = signals[self._columns(q)] @ signals[self._columns(r)].T
             if (q, r) in self._blocks:
                 self._blocks[q, r] += block
             else:

@@ -21,7 +21,12 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.core.recursion import MODAL_CONDITION_LIMIT, filter_shared_parts, propagate
+from fusevib.core.recursion import (
+    MODAL_CONDITION_LIMIT,
+    SHARED_BLOCK,
+    filter_shared_into,
+    propagate,
+)
 from fusevib.core.validation import FloatArray
 from fusevib.identification.filtered_gram import FilteredGram
 
@@ -100,30 +105,37 @@ class ModalFilters:
     def signals(
         self, u: FloatArray, out: FloatArray, carry: np.ndarray | None = None
     ) -> np.ndarray:
-        """Filter the inputs by each mode, into ``out`` of shape (n_samples, n_signals, n_inputs).
+        """Filter the inputs by each mode, into ``out`` of shape (n_signals, n_inputs, n_samples).
 
         ``psi_q[k] = lambda_q^k psi_q[0] + sum_{l < k} lambda_q^(k-1-l) u[l]``, where
         ``psi_q[0]`` is ``carry`` (zero by default): the state a previous chunk of the same
-        record ended in, so that a long record can be filtered a chunk at a time.
+        record ended in, so that a long record can be filtered a chunk at a time. ``out`` is
+        channels first (each signal's rows are the inputs), so the filters write into it
+        directly; each ``out[s]`` must be C-contiguous.
+
+        Parameters
+        ----------
+        u : ndarray, shape (n_samples, n_inputs)
+            Inputs.
+        out : ndarray, shape (n_signals, n_inputs, n_samples)
+            Receives the real and imaginary parts of each mode's filtered inputs.
+        carry : ndarray of complex, shape (n_filters, n_inputs), optional
+            The filter states to start from.
 
         Returns
         -------
         ndarray, shape (n_filters, n_inputs), complex
             The state after the last sample, to carry into the next chunk.
         """
-        distinct = ~self.imaginary  # one filter per real pole and per complex pair
-        lam = self.poles[distinct].astype(complex)
-        after = np.empty((lam.size, u.shape[1]), dtype=complex)
-        slot = 0
-        for q, (real_part, imag_part) in enumerate(filter_shared_parts(lam, u, carry)):
-            last = real_part[-1] + (0.0 if imag_part is None else 1j * imag_part[-1])
-            after[q] = lam[q] * last + u[-1]
-            out[:, slot] = real_part
-            slot += 1
-            if slot < self.imaginary.size and self.imaginary[slot]:  # the pair's Im signal
-                out[:, slot] = 0.0 if imag_part is None else imag_part
-                slot += 1
-        return after
+        distinct = np.flatnonzero(~self.imaginary)  # one filter per real pole and complex pair
+        has_imag = [s + 1 < self.imaginary.size and bool(self.imaginary[s + 1]) for s in distinct]
+        return filter_shared_into(
+            self.poles[distinct].astype(complex),
+            np.ascontiguousarray(u.T),
+            [out[s] for s in distinct],
+            [out[s + 1] if imag else None for s, imag in zip(distinct, has_imag, strict=True)],
+            carry,
+        )
 
     def free_response(self, n_samples: int, offset: int = 0) -> FloatArray:
         """``lambda_q^k`` for ``k = offset .. offset + n_samples - 1``: (n_samples, n_signals)."""
@@ -138,8 +150,10 @@ class ModalFilters:
 
 #: Memory (bytes) of the filtered-signal array per chunk of a record: a long record is
 #: filtered and accumulated into the normal equations a chunk at a time, so memory does not
-#: grow with its length.
-CHUNK_BYTES = 64 * 2**20
+#: grow with its length. A chunk small enough to stay in the processor's cache between its
+#: filtering and its products is faster: 300,000 samples x 60 inputs, 10 states, took 6.9 s
+#: in chunks of 8 MiB against 8.8 s in chunks of 64 MiB (on a 35.8 MiB L3).
+CHUNK_BYTES = 8 * 2**20
 #: The fewest samples per chunk.
 MIN_CHUNK_SAMPLES = 4096
 
@@ -308,26 +322,23 @@ def _fit_simulation_each(
     extra = n_exp if estimate_x0 else 0
     m_ext = m + extra  # the initial states act as extra inputs (an impulse just before k = 0)
     n_sig = filters.poles.size
-    gram = FilteredGram(filters, m, m_ext)
-    SY = np.zeros((n_sig * m_ext, p))
-    UU = np.zeros((m, m))
-    UY = np.zeros((m, p))
+    gram = FilteredGram(filters, m, m_ext, p)
+    ZZ = np.zeros((m + p, m + p))  # sum [u, y] [u, y]^T
     chunk = max(MIN_CHUNK_SAMPLES, int(CHUNK_BYTES // (8 * n_sig * m_ext)))
+    chunk -= chunk % SHARED_BLOCK  # whole filter blocks, which the filters fill in place
     distinct = filters.poles[~filters.imaginary].astype(complex)
     for e, (u_all, y_all) in enumerate(zip(u, y, strict=True)):
         carry = None
         for start in range(0, u_all.shape[0], chunk):  # one chunk unless the record is long
             ue, ye = u_all[start : start + chunk], y_all[start : start + chunk]
-            S = np.empty((ue.shape[0], n_sig, m_ext))
-            carry = filters.signals(ue, S[:, :, :m], carry)
+            S = np.empty((n_sig, m_ext, ue.shape[0]))  # channels first: the filters' layout
+            carry = filters.signals(ue, S[:, :m], carry)
             if extra:
-                S[:, :, m:] = 0.0
-                S[:, :, m + e] = filters.free_response(ue.shape[0], offset=start)
-            flat = S.reshape(ue.shape[0], n_sig * m_ext)
-            gram.add(flat, ue)
-            SY += flat.T @ ye
-            UU += ue.T @ ue
-            UY += ue.T @ ye
+                S[:, m:] = 0.0
+                S[:, m + e] = filters.free_response(ue.shape[0], offset=start).T
+            z = np.hstack([ue, ye])
+            gram.add(S.reshape(n_sig * m_ext, ue.shape[0]), z)
+            ZZ += z.T @ z
         # The filter states at the record's ends: zero and ``carry`` for the inputs; one and
         # ``lambda^N`` for this record's initial-state column.
         first = np.zeros((distinct.size, m_ext), dtype=complex)
@@ -338,8 +349,9 @@ def _fit_simulation_each(
             first[:, m + e] = 1.0
             last[:, m + e] = distinct ** u_all.shape[0]
         gram.add_record(first, last)
+    UU, UY = ZZ[:m, :m], ZZ[:m, m:]
     P = gram.gram(UU)
-    SU = gram.SU
+    SU, SY = gram.SU, gram.SY
     T = filters.T  # (p, s, r)
     P4 = P.reshape(n_sig, m_ext, n_sig, m_ext)
     normal_bb = np.einsum("jsr,sitk,jtR->riRk", T, P4, T, optimize=True).reshape(
