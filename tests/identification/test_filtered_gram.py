@@ -46,7 +46,7 @@ def _direct_and_stein(poles, lengths, chunk, rng, coloured=False):
             ue = u_all[start : start + chunk]
             S = np.zeros((n_sig, m_ext, ue.shape[0]))
             carry = filters.signals(ue, S[:, :m], carry)
-            S[:, m + e] = filters.free_response(ue.shape[0], offset=start).T
+            S[:, m + e] = filters.free_response(ue.shape[0], offset=start)
             flat = S.reshape(-1, ue.shape[0])
             gram.add(flat, ue)
             direct += flat @ flat.T

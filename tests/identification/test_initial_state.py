@@ -8,6 +8,8 @@ import pytest
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.identification.initial_state import (
     FREE_BLOCK,
+    NEGLIGIBLE,
+    decay_samples,
     estimate_initial_state,
     fit_initial_state,
     free_response,
@@ -62,3 +64,41 @@ def test_a_noiseless_record_gives_back_its_initial_state() -> None:
     np.testing.assert_allclose(found, x0, rtol=0, atol=1e-9 * np.abs(x0).max())
     np.testing.assert_allclose(y_hat, y, rtol=0, atol=1e-9 * np.abs(y).max())
     np.testing.assert_array_equal(estimate_initial_state(model, u, y), found)
+
+
+def test_a_long_stable_record_fits_x0_on_the_samples_its_free_response_lasts() -> None:
+    # Poles at |z| = 0.9: the bound cond(V) 0.9^k reaches 1e-18 within a few hundred samples
+    # of a 20,000-sample record; the rows after it must not change x0 or the fitted output.
+    rng = np.random.default_rng(4)
+    A = np.array([[0.9 * np.cos(0.2), -0.9 * np.sin(0.2)], [0.9 * np.sin(0.2), 0.9 * np.cos(0.2)]])
+    model = StateSpaceModel(
+        A, rng.standard_normal((2, 1)), rng.standard_normal((2, 2)), np.zeros((2, 1)), dt=1.0
+    )
+    u = rng.standard_normal((20_000, 1))
+    y = discrete_response(model, u, np.array([3.0, -2.0]))[0] + 0.1 * rng.standard_normal(
+        (20_000, 2)
+    )
+    kept = decay_samples(A, u.shape[0])
+    spread = np.linalg.cond(np.linalg.eig(A)[1])
+    bound_reached = int(np.ceil(np.log(NEGLIGIBLE / spread) / np.log(0.9))) + 1
+    assert kept == bound_reached
+    assert kept < 1000
+    # The full least squares over every sample, by the recursion's free response.
+    free = _by_recursion(A, model.C, u.shape[0])
+    y_zero = discrete_response(model, u)[0]
+    x0_all = np.linalg.lstsq(free.reshape(-1, 2), (y - y_zero).ravel(), rcond=None)[0]
+    found, y_hat = fit_initial_state(model, u, y)
+    np.testing.assert_allclose(found, x0_all, rtol=1e-12)
+    np.testing.assert_allclose(y_hat, y_zero + free @ x0_all, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "A",
+    [
+        np.array([[np.cos(0.3), -np.sin(0.3)], [np.sin(0.3), np.cos(0.3)]]),  # on the circle
+        np.array([[1.0, 1.0], [0.0, 1.0]]),  # defective: no modal bound
+        np.array([[1.01]]),  # unstable
+    ],
+)
+def test_a_response_that_does_not_decay_keeps_every_sample(A: np.ndarray) -> None:
+    assert decay_samples(A, 5000) == 5000

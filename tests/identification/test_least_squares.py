@@ -74,3 +74,17 @@ def test_a_long_record_filtered_in_chunks_gives_the_same_estimate(
     for a, b in zip(whole[:2], chunked[:2], strict=True):
         assert np.max(np.abs(a - b)) < 1e-10 * np.max(np.abs(a))
     assert np.max(np.abs(whole[2][0] - chunked[2][0])) < 1e-10 * np.max(np.abs(whole[2][0]))
+
+
+def test_the_free_response_is_each_pole_s_powers() -> None:
+    # A complex pair, a real pole, a pole at zero (a delay) and a negative one; from k = 3.
+    turn = 0.9 * np.array([[np.cos(0.3), -np.sin(0.3)], [np.sin(0.3), np.cos(0.3)]])
+    A = np.zeros((5, 5))
+    A[:2, :2], A[2, 2], A[4, 4] = turn, 0.5, -0.7
+    filters = least_squares.ModalFilters.from_matrices(A, np.ones((2, 5)))
+    k = np.arange(3, 10)
+    powers = filters.poles.astype(complex)[:, None] ** k[None, :]  # by repeated products
+    expected = np.where(filters.imaginary[:, None], powers.imag, powers.real)
+    assert np.allclose(filters.free_response(7, offset=3), expected, rtol=0, atol=1e-15)
+    # From k = 0 the pole at zero is an impulse.
+    assert np.array_equal(filters.free_response(3)[filters.poles == 0], [[1.0, 0.0, 0.0]])

@@ -9,8 +9,11 @@ second simulation (:func:`fit_initial_state`).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from fusevib.core.recursion import MODAL_CONDITION_LIMIT
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray
 from fusevib.identification.linalg import lstsq
@@ -88,10 +91,48 @@ def fit_initial_state(
     N, p, n = u_arr.shape[0], model.n_outputs, model.n_states
     if n == 0:
         return np.zeros(0), y_zero
-    free = free_response(model.A, model.C, N)
-    x0 = lstsq(free.reshape(N * p, n), (y_arr - y_zero).reshape(-1))
-    y_hat: FloatArray = y_zero + free @ x0
+    K = decay_samples(model.A, N)  # past K samples the free response is below round-off
+    free = free_response(model.A, model.C, K)
+    x0 = lstsq(free.reshape(K * p, n), (y_arr[:K] - y_zero[:K]).reshape(-1))
+    y_hat: FloatArray = y_zero.copy()
+    y_hat[:K] += free @ x0
     return x0, y_hat
+
+
+#: The free response is dropped once its bound falls below this fraction of its start.
+NEGLIGIBLE = 1e-18
+
+
+def decay_samples(A: FloatArray, n_samples: int) -> int:
+    """Return how many samples of ``C A^k`` an initial-state fit needs (at most ``n_samples``).
+
+    With ``A = V Lambda V^-1``, ``||A^k|| <= cond(V) rho^k`` (``rho`` the spectral radius). Past
+    the ``k`` where that bound is below :data:`NEGLIGIBLE` the free response's rows are zero to
+    round-off: they add nothing to the least squares of ``x0`` or to the fitted output, so a
+    long stable record needs only its first few thousand samples. A marginal, unstable or
+    nearly defective ``A`` (``cond(V)`` above ``MODAL_CONDITION_LIMIT``) uses every sample.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Discrete-time state matrix.
+    n_samples : int
+        Samples in the record.
+
+    Returns
+    -------
+    int
+    """
+    with np.errstate(all="ignore"):
+        eigenvalues, V = np.linalg.eig(A)
+        rho = float(np.max(np.abs(eigenvalues)))
+        spread = float(np.linalg.cond(V))
+    if not (np.isfinite(spread) and spread < MODAL_CONDITION_LIMIT and rho < 1.0):
+        return n_samples
+    if rho == 0.0:
+        return min(n_samples, A.shape[0])  # nilpotent with independent eigenvectors: A^n = 0
+    needed = math.ceil(math.log(NEGLIGIBLE / spread) / math.log(rho)) + 1
+    return max(1, min(n_samples, needed))
 
 
 def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput) -> FloatArray:

@@ -138,13 +138,25 @@ class ModalFilters:
         )
 
     def free_response(self, n_samples: int, offset: int = 0) -> FloatArray:
-        """``lambda_q^k`` for ``k = offset .. offset + n_samples - 1``: (n_samples, n_signals)."""
-        k = np.arange(offset, offset + n_samples)[:, None]
-        poles = self.poles.astype(complex)
+        """``lambda_q^k`` for ``k = offset .. offset + n_samples - 1``, channels first.
+
+        Returns
+        -------
+        ndarray, shape (n_signals, n_samples)
+            Row ``s``: the real part of signal ``s``'s pole to the power ``k``, or its
+            imaginary part for the second signal of a complex pair.
+        """
+        k = np.arange(offset, offset + n_samples)[None, :]
+        distinct = np.flatnonzero(~self.imaginary)  # one power per real pole and complex pair
+        poles = self.poles[distinct].astype(complex)
         zero = poles == 0
-        powers = np.exp(k * np.log(np.where(zero, 1.0, poles))[None, :])
-        powers[:, zero] = (k == 0).astype(float)
-        values: FloatArray = np.where(self.imaginary[None, :], powers.imag, powers.real)
+        powers = np.exp(np.log(np.where(zero, 1.0, poles))[:, None] * k)
+        powers[zero] = (k == 0).astype(float)
+        values: FloatArray = np.empty((self.poles.size, n_samples))
+        values[distinct] = powers.real
+        pairs = distinct[distinct + 1 < self.poles.size]
+        pairs = pairs[self.imaginary[pairs + 1]]
+        values[pairs + 1] = powers[np.isin(distinct, pairs)].imag
         return values
 
 
@@ -335,7 +347,7 @@ def _fit_simulation_each(
             carry = filters.signals(ue, S[:, :m], carry)
             if extra:
                 S[:, m:] = 0.0
-                S[:, m + e] = filters.free_response(ue.shape[0], offset=start).T
+                S[:, m + e] = filters.free_response(ue.shape[0], offset=start)
             z = np.hstack([ue, ye])
             gram.add(S.reshape(n_sig * m_ext, ue.shape[0]), z)
             ZZ += z.T @ z
