@@ -130,7 +130,7 @@ def decay_samples(A: FloatArray, n_samples: int) -> int:
     if not (np.isfinite(spread) and spread < MODAL_CONDITION_LIMIT and rho < 1.0):
         return n_samples
     if rho == 0.0:
-        return min(n_samples, A.shape[0])  # nilpotent with independent eigenvectors: A^n = 0
+        return min(n_samples, int(A.shape[0]))  # nilpotent with independent eigenvectors: A^n = 0
     needed = math.ceil(math.log(NEGLIGIBLE / spread) / math.log(rho)) + 1
     return max(1, min(n_samples, needed))
 
