@@ -3,7 +3,8 @@ import warnings
 import numpy as np
 import pytest
 
-from fusevib.core.exceptions import ValidationError
+from fusevib.core.exceptions import ModelError, ValidationError
+from fusevib.core.statespace import StateSpaceModel
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import compare
 from fusevib.identification.pem import Criterion, refine
@@ -56,3 +57,15 @@ def test_refinement_over_several_records_keeps_one_initial_state_each(
     assert result.cost_after < result.cost_before
     with pytest.raises(ValidationError, match="x0: expected 2 initial states, got 1"):
         refine(est.model_, halves_u, halves_y, x0=[np.zeros(4)])  # type: ignore[attr-defined]
+
+
+def test_a_start_whose_sensitivities_overflow_is_refused_by_name() -> None:
+    # A pole at 2 over 1,020 samples: the response 1e-3 2^k stays below 1.8e308, but its
+    # derivative in the pole, 1e-3 k 2^(k-1), exceeds it, so no Jacobian exists.
+    model = StateSpaceModel(
+        np.array([[2.0]]), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1)), dt=1.0
+    )
+    u = np.zeros((1020, 1))
+    u[0] = 1e-3
+    with pytest.raises(ModelError, match="model: the sensitivities of the starting model"):
+        refine(model, u, np.zeros((1020, 1)), stable=False, estimate_x0=False)

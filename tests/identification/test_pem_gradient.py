@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from fusevib.identification.pem_gradient import Problem
-from fusevib.identification.pem_parameters import Layout
+from fusevib.identification.pem_parameters import Layout, theta_to_A
 
 
 def _problem(
@@ -119,3 +119,14 @@ def test_an_unstable_predictor_gives_an_infinite_residual() -> None:
     theta[0] = 1.2  # the pair's real part: |a + i b| > 1 with K small
     assert not problem.predictor_stable(theta)
     assert np.all(np.isinf(problem.residual(theta)))
+
+
+@pytest.mark.parametrize("far", [40.0, 1e6])
+def test_stable_pole_parameters_stay_strictly_inside_the_circle_however_far(far: float) -> None:
+    # tanh(40) and exp(-exp(-40)) are exactly 1.0 in floating point: without the bounds a
+    # long Levenberg-Marquardt step would put a "stable" pole on the unit circle.
+    theta = np.array([-far, 0.3, far, -far])  # one pair (s, phi), then two real poles
+    A = theta_to_A(theta, pairs=1, reals=2, stable=True)
+    moduli = np.abs(np.linalg.eigvals(A))
+    assert np.all(moduli < 1.0)
+    np.testing.assert_allclose(moduli, 1.0 - 1e-12, rtol=0, atol=1e-15)

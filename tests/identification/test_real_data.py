@@ -21,6 +21,7 @@ import pytest
 
 from fusevib.identification import SubspaceID
 from fusevib.identification.initial_state import estimate_initial_state
+from fusevib.identification.pem import refine
 from fusevib.identification.simulation import discrete_response
 from fusevib.identification.subspace import StabilityWarning
 
@@ -69,3 +70,23 @@ def test_the_choice_is_recorded_with_its_reasons() -> None:
     assert chosen["feedthrough"]["value"] is True
     assert fits["true"] > fits["false"]
     assert chosen["factorisation"] in ("gram-cholesky", "blocked-qr")
+
+
+def test_refining_a_model_that_grows_over_the_record_stops_at_its_last_finite_step() -> None:
+    # The dryer's order-10 subspace model has a pole at |z| = 1.3: its simulation over the
+    # 700 identification samples is finite, but after some steps its sensitivities overflow.
+    # Refinement keeps the last step whose normal equations were finite (it used to crash in
+    # the Cholesky factorisation with "array must not contain infs or NaNs").
+    file, inputs, outputs, _ = RECORDS["dryer"]
+    table = np.loadtxt(DATA / file)
+    n_id = int(0.7 * table.shape[0])
+    u, y = table[:n_id, inputs], table[:n_id, outputs]
+    u, y = u - u.mean(axis=0), y - y.mean(axis=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StabilityWarning)
+        est = SubspaceID(order=10).fit(u, y, dt=1.0)
+    assert np.max(np.abs(np.linalg.eigvals(est.model_.A))) > 1.0
+    result = refine(est.model_, u, y, x0=est.x0_[0])
+    assert np.isfinite(result.cost_after)
+    assert result.cost_after < result.cost_before
+    assert np.max(np.abs(np.linalg.eigvals(result.model.A))) < 1.0

@@ -154,7 +154,14 @@ def _levenberg_marquardt(
     import scipy.linalg
 
     theta = theta0.copy()
-    r, H, g = _normal_equations(problem, theta)
+    with np.errstate(over="ignore", invalid="ignore"):  # checked below
+        r, H, g = _normal_equations(problem, theta)
+    if not (np.all(np.isfinite(H)) and np.all(np.isfinite(g))):
+        raise ModelError(
+            "model: the sensitivities of the starting model's simulation overflow on these "
+            "data (it grows nearly without bound over the record); start from a model that "
+            "fits them, or use criterion='prediction'"
+        )
     cost = float(r @ r)
     evaluations, jacobians = 1, 1
     lam, nu = 1e-3, 2.0
@@ -184,8 +191,11 @@ def _levenberg_marquardt(
             theta, cost = trial, new_cost
             if small_step or small_gain:
                 return _Outcome(theta, evaluations, jacobians, True)
-            r, H, g = _normal_equations(problem, theta)
+            with np.errstate(over="ignore", invalid="ignore"):  # checked below
+                r, H, g = _normal_equations(problem, theta)
             jacobians += 1
+            if not (np.all(np.isfinite(H)) and np.all(np.isfinite(g))):  # keep the last good
+                return _Outcome(theta, evaluations, jacobians, False)
             lam = max(lam * max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3.0), 1e-12)
             nu = 2.0
         else:

@@ -118,6 +118,13 @@ def modal_form(model: StateSpaceModel) -> tuple[FloatArray, int, int]:
     return T, pairs, len(real_columns)
 
 
+#: Bounds of the stable pole parameters: past them ``tanh`` and ``exp(-exp(s))`` round to a
+#: modulus of exactly 1 in floating point, so they are held where the modulus is
+#: ``1 - 1e-12`` (the margin :func:`poles_to_theta` clips a start to) and stability stays strict.
+REAL_BOUND = float(np.arctanh(1.0 - 1e-12))
+PAIR_BOUND = float(np.log(-np.log(1.0 - 1e-12)))
+
+
 def poles_to_theta(A_modal: FloatArray, pairs: int, reals: int, stable: bool) -> FloatArray:
     """Pole parameters of a real modal ``A`` (clipped inside the unit circle when ``stable``)."""
     values: list[float] = []
@@ -141,7 +148,9 @@ def theta_to_A(theta: FloatArray, pairs: int, reals: int, stable: bool) -> Float
     for k, (a, b) in enumerate(_pair_values(theta, pairs, stable)):
         A[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] = [[a, b], [-b, a]]
     reals_theta = theta[2 * pairs : 2 * pairs + reals]
-    A[range(2 * pairs, n), range(2 * pairs, n)] = np.tanh(reals_theta) if stable else reals_theta
+    A[range(2 * pairs, n), range(2 * pairs, n)] = (
+        np.tanh(np.clip(reals_theta, -REAL_BOUND, REAL_BOUND)) if stable else reals_theta
+    )
     return A
 
 
@@ -150,7 +159,8 @@ def _pair_values(theta: FloatArray, pairs: int, stable: bool) -> list[tuple[floa
     for k in range(pairs):
         first, second = float(theta[2 * k]), float(theta[2 * k + 1])
         if stable:
-            r = np.exp(-np.exp(first))
+            with np.errstate(over="ignore"):  # a huge trial step: r = exp(-inf) = 0, a pole at 0
+                r = np.exp(-np.exp(max(first, PAIR_BOUND)))
             out.append((r * np.cos(second), r * np.sin(second)))
         else:
             out.append((first, second))
