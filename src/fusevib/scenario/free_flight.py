@@ -66,7 +66,7 @@ from fusevib.sensing.piezo import (
     wing_patch_voltages,
 )
 from fusevib.sensing.tail_gauge import TailGauges
-from fusevib.structure.aircraft import AircraftConfig, SupportKind
+from fusevib.structure.aircraft import AircraftConfig, FlightCondition, SupportKind
 from fusevib.structure.fe.wing_fields import WingSide
 
 #: The gust inputs of the flying aircraft, the turbulence generator's channels.
@@ -352,14 +352,20 @@ class FreeFlight:
             out += self.gauge_names
             units += ["N m"] * len(self.gauge_names)
         if self.imu is not None:
-            flight = self.aircraft.flight
-            assert flight is not None
-            M = self.imu.readings_matrix(flight.gravity_m_s2, self._trim_attitude())
+            M = self.imu.readings_matrix(self._condition.gravity_m_s2, self._trim_attitude())
             C = np.vstack([C, M @ C[:18]])
             D = np.vstack([D, M @ D[:18]])
             out += self.imu.names
             units += self.imu.units
         return system.replace(C=C, D=D, output_names=tuple(out), output_units=tuple(units))
+
+    @property
+    def _condition(self) -> FlightCondition:
+        """The aircraft's flight condition, which construction checked is there."""
+        flight = self.aircraft.flight
+        if flight is None:
+            raise ValidationError("aircraft: expected a [flight] condition, got none")
+        return flight
 
     def _trim_attitude(self) -> tuple[float, float, float]:
         """Return the fuselage's attitude at trim (rad): level.
@@ -449,8 +455,7 @@ class FreeFlight:
             f"duration_s, dt: {n_samples} samples of {system.n_outputs} outputs",
             advice="a larger dt or a shorter duration_s",
         )
-        flight = self.aircraft.flight
-        assert flight is not None
+        flight = self._condition
         wing = self.aircraft.wing
         gust = Turbulence(severity, spectra).sample(
             altitude_m=flight.altitude_m,
