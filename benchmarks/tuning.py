@@ -15,6 +15,13 @@ validation record's initial state estimated by least squares for every model; fi
   user does not have; then simulation-error refinement of the five best of those, also
   scored on the validation data. The best of all is the row's "best hand-tuned" fit.
 
+- **Cross-validated tuning**, what a user can do without the validation data: for each
+  horizon (automatic, and two and three times the automatic past horizon) and weighting, the
+  order and direct term the default's held-out rule picks on the identification data; the
+  candidate with the best mean fit over four blocked folds of the identification data (each
+  block held out in turn, the model identified on the rest as two experiments) is kept, and
+  its validation fit reported.
+
 The gap is the oracle's fit minus the default's, in points. A positive gap above 1 is a miss of
 the issue's target, and is reported as one.
 
@@ -33,6 +40,8 @@ from real_data import RECORDS, split, validation_fit
 
 from fusevib.core.signals import TimeSignals
 from fusevib.identification import SubspaceID
+from fusevib.identification.initial_state import fit_initial_state
+from fusevib.identification.metrics import fit_percent
 from fusevib.identification.pem import Criterion, refine
 from fusevib.identification.subspace import SubspaceMethod
 from fusevib.identification.workflow import identify_signals
@@ -40,6 +49,7 @@ from fusevib.identification.workflow import identify_signals
 ORDERS = range(1, 13)
 HORIZONS: tuple[int | None, ...] = (None, 5, 10, 20, 30)
 REFINED = 5
+FOLDS = 4
 
 
 def default_fit(u: np.ndarray, y: np.ndarray, uv: np.ndarray, yv: np.ndarray) -> tuple[float, str]:
@@ -106,6 +116,63 @@ def tuned_fit(
     return best_fit, best_label, len(scored)
 
 
+def fold_fit(u: np.ndarray, y: np.ndarray, **settings: object) -> float:
+    """Mean held-out fit over ``FOLDS`` blocked folds of the identification data."""
+    edges = np.linspace(0, u.shape[0], FOLDS + 1).astype(int)
+    fits = []
+    for a, b in itertools.pairwise(edges):
+        rest_u = [part for part in (u[:a], u[b:]) if part.shape[0]]
+        rest_y = [part for part in (y[:a], y[b:]) if part.shape[0]]
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            try:
+                est = SubspaceID(**settings).fit(  # type: ignore[arg-type]
+                    rest_u if len(rest_u) > 1 else rest_u[0],
+                    rest_y if len(rest_y) > 1 else rest_y[0],
+                    dt=1.0,
+                )
+                _, y_hat = fit_initial_state(est.model_, u[a:b], y[a:b])
+                fit = float(np.mean(fit_percent(y[a:b], y_hat)))
+            except Exception:  # a fold the setting cannot identify scores nothing
+                fit = -np.inf
+        fits.append(fit if np.isfinite(fit) else -np.inf)
+    return float(np.mean(fits))
+
+
+def cross_validated_fit(
+    u: np.ndarray, y: np.ndarray, uv: np.ndarray, yv: np.ndarray
+) -> tuple[float, str]:
+    """Validation fit of the horizon and weighting that four-fold cross-validation picks."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        past = SubspaceID().fit(u, y, dt=1.0).horizon_[0]
+    best: tuple[float, float, str] = (-np.inf, np.nan, "none")
+    for horizon, method in itertools.product(
+        (None, (2 * past, 2 * past), (3 * past, 3 * past)), SubspaceMethod
+    ):
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            try:
+                est = SubspaceID(horizon=horizon, method=method).fit(u, y, dt=1.0)
+            except Exception:  # a horizon the record is too short for
+                continue
+        settings = {
+            "order": est.order_,
+            "horizon": est.horizon_,
+            "method": method,
+            "feedthrough": est.feedthrough_,
+        }
+        score = fold_fit(u, y, **settings)
+        if score > best[0]:
+            m = est.model_
+            label = (
+                f"order {est.order_}, horizon {est.horizon_[0]}/{est.horizon_[1]}, "
+                f"{method.value}, D {'yes' if est.feedthrough_ else 'no'}"
+            )
+            best = (score, validation_fit(m.A, m.B, m.C, m.D, uv, yv), label)
+    return best[1], best[2]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--record", action="store_true", help="store the table for the report")
@@ -116,6 +183,7 @@ def main() -> None:
         start = time.perf_counter()
         fit_default, chosen = default_fit(u, y, uv, yv)
         fit_best, label, n_tried = tuned_fit(u, y, uv, yv)
+        fit_cv, label_cv = cross_validated_fit(u, y, uv, yv)
         rows.append(
             [
                 name,
@@ -125,6 +193,9 @@ def main() -> None:
                 label,
                 f"{fit_best - fit_default:+.1f}",
                 str(n_tried),
+                f"{fit_cv:.1f}",
+                label_cv,
+                f"{fit_cv - fit_default:+.1f}",
             ]
         )
         print(" | ".join(rows[-1]), f"({time.perf_counter() - start:.0f} s)", flush=True)
@@ -142,12 +213,17 @@ def main() -> None:
                 "its settings",
                 "gap (points)",
                 "settings tried",
+                "cross-validated tuning fit",
+                "its settings",
+                "its gap (points)",
             ],
             rows,
             "Protocol of benchmarks/real_data.py. Hand tuning: orders 1-12 x horizons (auto, 5, "
             "10, 20, 30) x MOESP/N4SID/CVA x with/without D, scored on the validation data (an "
             f"oracle), then simulation-error refinement of its {REFINED} best; the default "
-            "sees only the identification data.",
+            "sees only the identification data. Cross-validated tuning: horizons (auto, 2x and "
+            "3x the automatic past) x MOESP/N4SID/CVA, each with the default's held-out order "
+            f"and D, the best by mean fit over {FOLDS} blocked folds of the identification data.",
         )
 
 

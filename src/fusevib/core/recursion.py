@@ -120,9 +120,10 @@ def first_order_scan(
     return out[:, :, 0] if squeeze else out
 
 
-#: Samples per block of :func:`filter_shared_into`: many channels share each pole there, so
-#: the in-block product (``2 SHARED_BLOCK`` flops per sample, channel and pole part) dominates
-#: and a shorter block than :data:`BLOCK` is faster (measured 1.8x at 54,000 x 62, 5 poles).
+#: Samples per block of :func:`filter_shared_into`: the in-block product costs
+#: ``2 (SHARED_BLOCK + 2)`` flops per sample, channel and pole part, so a shorter block than
+#: :data:`BLOCK` does less work; 16, 32 and 64 ran within the timing noise of one another in
+#: the output-error regression (300,000 samples x 60 inputs, 5 modes: 3.4 to 4.0 s).
 SHARED_BLOCK = 32
 
 
