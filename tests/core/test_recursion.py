@@ -53,8 +53,18 @@ def test_scan_equals_the_sample_by_sample_recursion(
 def test_shared_filters_refuse_an_output_they_cannot_write_into():
     u = np.zeros((3, 40))
     strided = np.zeros((40, 3)).T  # the right shape, but not C-contiguous
-    with pytest.raises(ValueError, match=r"out_real: expected C-contiguous arrays of shape"):
+    with pytest.raises(ValueError, match=r"out_real: expected C-contiguous arrays, got a strided"):
         filter_shared_into(np.array([0.5]), u, [strided], [None])
+    with pytest.raises(ValueError, match=r"out_imag: expected one array per pole \(1\), got 0"):
+        filter_shared_into(np.array([0.5]), u, [np.empty((3, 40))], [])
+
+
+def test_shared_filters_over_no_samples_end_where_they_start():
+    initial = np.array([[1.0 + 2.0j, -1.0]])
+    after = filter_shared_into(
+        np.array([0.5]), np.zeros((2, 0)), [np.empty((2, 0))], [None], initial
+    )
+    assert np.array_equal(after, initial)
 
 
 def test_two_dimensional_forcing_keeps_its_shape(rng: np.random.Generator) -> None:

@@ -67,29 +67,28 @@ def test_a_noiseless_record_gives_back_its_initial_state() -> None:
 
 
 def test_a_long_stable_record_fits_x0_on_the_samples_its_free_response_lasts() -> None:
-    # Poles at |z| = 0.9: the bound cond(V) 0.9^k reaches 1e-18 within a few hundred samples
-    # of a 20,000-sample record; the rows after it must not change x0 or the fitted output.
+    # A non-normal A (eigenvector condition number about 1e3): ||C A^k|| falls to 1e-18 of
+    # ||C|| within a few hundred samples of a 20,000-sample record; the rows after it must
+    # not change x0 or the fitted output.
     rng = np.random.default_rng(4)
-    A = np.array([[0.9 * np.cos(0.2), -0.9 * np.sin(0.2)], [0.9 * np.sin(0.2), 0.9 * np.cos(0.2)]])
-    model = StateSpaceModel(
-        A, rng.standard_normal((2, 1)), rng.standard_normal((2, 2)), np.zeros((2, 1)), dt=1.0
-    )
+    A = np.array([[0.9, 50.0], [0.0, 0.8]])
+    C = rng.standard_normal((2, 2))
+    model = StateSpaceModel(A, rng.standard_normal((2, 1)), C, np.zeros((2, 1)), dt=1.0)
     u = rng.standard_normal((20_000, 1))
-    y = discrete_response(model, u, np.array([3.0, -2.0]))[0] + 0.1 * rng.standard_normal(
-        (20_000, 2)
-    )
+    x0 = np.array([3.0, -2.0])
+    y = discrete_response(model, u, x0)[0] + 0.1 * rng.standard_normal((20_000, 2))
+    free = _by_recursion(A, C, u.shape[0])  # the free response by the recursion
+    norms = np.linalg.norm(free, axis=(1, 2))
+    below = int(np.argmax(norms < NEGLIGIBLE * norms[0]))  # first sample under 1e-18
     kept = decay_samples(A, u.shape[0])
-    spread = np.linalg.cond(np.linalg.eig(A)[1])
-    bound_reached = int(np.ceil(np.log(NEGLIGIBLE / spread) / np.log(0.9))) + 1
-    assert kept == bound_reached
-    assert kept < 1000
-    # The full least squares over every sample, by the recursion's free response.
-    free = _by_recursion(A, model.C, u.shape[0])
+    assert below <= kept < 1000
+    # The full least squares over every sample.
     y_zero = discrete_response(model, u)[0]
     x0_all = np.linalg.lstsq(free.reshape(-1, 2), (y - y_zero).ravel(), rcond=None)[0]
     found, y_hat = fit_initial_state(model, u, y)
     np.testing.assert_allclose(found, x0_all, rtol=1e-12)
     np.testing.assert_allclose(y_hat, y_zero + free @ x0_all, rtol=0, atol=1e-12)
+    assert decay_samples(A, 0) == 0
 
 
 @pytest.mark.parametrize(

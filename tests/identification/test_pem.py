@@ -59,13 +59,14 @@ def test_refinement_over_several_records_keeps_one_initial_state_each(
         refine(est.model_, halves_u, halves_y, x0=[np.zeros(4)])  # type: ignore[attr-defined]
 
 
-def test_a_start_whose_sensitivities_overflow_is_refused_by_name() -> None:
-    # A pole at 2 over 1,020 samples: the response 1e-3 2^k stays below 1.8e308, but its
-    # derivative in the pole, 1e-3 k 2^(k-1), exceeds it, so no Jacobian exists.
+def test_a_start_whose_normal_equations_overflow_is_refused_by_name() -> None:
+    # A pole at 2 over 1,020 samples: the response 1e-3 2^k stays below 1.8e308 (the largest
+    # is about 5.6e303), but the Gram of its derivative in the pole, the sum over k of
+    # (1e-3 k 2^(k-1))^2, exceeds it, so no Gauss-Newton step exists.
     model = StateSpaceModel(
         np.array([[2.0]]), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1)), dt=1.0
     )
     u = np.zeros((1020, 1))
     u[0] = 1e-3
-    with pytest.raises(ModelError, match="model: the sensitivities of the starting model"):
+    with pytest.raises(ModelError, match="model: the normal equations of the starting model"):
         refine(model, u, np.zeros((1020, 1)), stable=False, estimate_x0=False)

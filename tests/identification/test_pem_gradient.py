@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from fusevib.identification.pem_gradient import Problem
-from fusevib.identification.pem_parameters import Layout, theta_to_A
+from fusevib.identification.pem_parameters import Layout, pole_derivatives, theta_to_A
 
 
 def _problem(
@@ -130,3 +130,24 @@ def test_stable_pole_parameters_stay_strictly_inside_the_circle_however_far(far:
     moduli = np.abs(np.linalg.eigvals(A))
     assert np.all(moduli < 1.0)
     np.testing.assert_allclose(moduli, 1.0 - 1e-12, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("s", [-3.0, 0.5, 5.0, 800.0])
+def test_pole_derivatives_match_central_differences_even_where_the_pole_is_at_zero(
+    s: float,
+) -> None:
+    # At s = 800, r = exp(-exp(s)) is 0 and dr/ds is 0: exp(s) r used to give inf * 0 = NaN.
+    theta = np.array([s, 0.7, 1.2])  # one pair (s, phi), one real pole
+    h = 1e-6
+    for t, (first, block) in enumerate(pole_derivatives(theta, pairs=1, reals=1, stable=True)):
+        up, down = theta.copy(), theta.copy()
+        up[t] += h
+        down[t] -= h
+        width = block.shape[0]
+        window = slice(first, first + width)
+        numeric = (
+            theta_to_A(up, pairs=1, reals=1, stable=True)[window, window]
+            - theta_to_A(down, pairs=1, reals=1, stable=True)[window, window]
+        ) / (2 * h)
+        assert np.all(np.isfinite(block))
+        np.testing.assert_allclose(block, numeric, rtol=0, atol=1e-8)

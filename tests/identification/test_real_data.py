@@ -73,10 +73,10 @@ def test_the_choice_is_recorded_with_its_reasons() -> None:
 
 
 def test_refining_a_model_that_grows_over_the_record_stops_at_its_last_finite_step() -> None:
-    # The dryer's order-10 subspace model has a pole at |z| = 1.3: its simulation over the
-    # 700 identification samples is finite, but after some steps its sensitivities overflow.
-    # Refinement keeps the last step whose normal equations were finite (it used to crash in
-    # the Cholesky factorisation with "array must not contain infs or NaNs").
+    # The dryer's order-10 subspace model has a pole at |z| = 1.3; refined with stable=True,
+    # Levenberg-Marquardt's steps drive a pair's modulus to 0, where the derivative of
+    # r = exp(-exp(s)) was computed as inf * 0: it crashed in the Cholesky factorisation with
+    # "array must not contain infs or NaNs". Now it ends lower in cost and strictly stable.
     file, inputs, outputs, _ = RECORDS["dryer"]
     table = np.loadtxt(DATA / file)
     n_id = int(0.7 * table.shape[0])

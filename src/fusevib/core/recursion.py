@@ -167,12 +167,18 @@ def filter_shared_into(
     r = lam.size
     c, n_samples = u.shape
     for name, targets in (("out_real", out_real), ("out_imag", out_imag)):
+        if len(targets) != r:
+            raise ValueError(f"{name}: expected one array per pole ({r}), got {len(targets)}")
         for target in targets:
-            if target is not None and (target.shape != u.shape or not target.flags.c_contiguous):
-                raise ValueError(
-                    f"{name}: expected C-contiguous arrays of shape {u.shape}, got one of "
-                    f"shape {target.shape}"
-                )
+            if target is not None and target.shape != u.shape:
+                raise ValueError(f"{name}: expected shape {u.shape}, got {target.shape}")
+            if target is not None and not target.flags.c_contiguous:
+                raise ValueError(f"{name}: expected C-contiguous arrays, got a strided view")
+    start = np.zeros((r, c), dtype=complex) if initial is None else np.asarray(initial, complex)
+    if start.shape != (r, c):
+        raise ValueError(f"initial: expected shape {(r, c)}, got {start.shape}")
+    if n_samples == 0:
+        return start.copy()
     blocks = -(-n_samples // L)
     padded = np.zeros((c, blocks * L))
     padded[:, :n_samples] = u
@@ -182,9 +188,7 @@ def filter_shared_into(
     weights = lam[:, None] ** (L - 1 - np.arange(L))[None, :]  # (r, L)
     ends = rows @ np.concatenate([weights.real, weights.imag]).T  # (c * blocks, 2 r)
     ends_c = (ends[:, :r] + 1j * ends[:, r:]).reshape(c, blocks, r).transpose(1, 2, 0)
-    starts = first_order_scan(
-        lam**L, ends_c, None if initial is None else np.asarray(initial, dtype=complex)
-    )  # (blocks, r, c); starts[0] = initial
+    starts = first_order_scan(lam**L, ends_c, start)  # (blocks, r, c); starts[0] = initial
     augmented = np.empty((c, blocks, L + 2))
     augmented[:, :, :L] = padded.reshape(c, blocks, L)
     flat = augmented.reshape(c * blocks, L + 2)

@@ -64,7 +64,7 @@ class FilteredGram:
     def __init__(
         self, filters: ModalFilters, n_inputs: int, n_columns: int, n_outputs: int = 0
     ) -> None:
-        self.m, self.m_ext, self.p = n_inputs, n_columns, n_outputs
+        self.m, self.m_ext = n_inputs, n_columns
         distinct = np.flatnonzero(~filters.imaginary)  # slot of each pole's real part
         self.slots = distinct
         self.poles: ComplexArray = filters.poles[distinct].astype(complex)

@@ -93,7 +93,10 @@ def fit_initial_state(
         return np.zeros(0), y_zero
     K = decay_samples(model.A, N)  # past K samples the free response is below round-off
     free = free_response(model.A, model.C, K)
-    x0 = lstsq(free.reshape(K * p, n), (y_arr[:K] - y_zero[:K]).reshape(-1))
+    # The rank cut-off of the least squares over all N p rows, as numpy sets it: fewer rows
+    # must not resolve directions the whole record would call zero.
+    cutoff = np.finfo(float).eps * max(N * p, n)
+    x0 = lstsq(free.reshape(K * p, n), (y_arr[:K] - y_zero[:K]).reshape(-1), rcond=cutoff)
     y_hat: FloatArray = y_zero.copy()
     y_hat[:K] += free @ x0
     return x0, y_hat
@@ -122,6 +125,8 @@ def decay_samples(A: FloatArray, n_samples: int) -> int:
     Returns
     -------
     int
+        Samples from the start whose free response is above :data:`NEGLIGIBLE` (at most
+        ``n_samples``).
     """
     with np.errstate(all="ignore"):
         eigenvalues, V = np.linalg.eig(A)
@@ -132,7 +137,7 @@ def decay_samples(A: FloatArray, n_samples: int) -> int:
     if rho == 0.0:
         return min(n_samples, int(A.shape[0]))  # nilpotent with independent eigenvectors: A^n = 0
     needed = math.ceil(math.log(NEGLIGIBLE / spread) / math.log(rho)) + 1
-    return max(1, min(n_samples, needed))
+    return min(n_samples, needed)
 
 
 def estimate_initial_state(model: StateSpaceModel, u: ArrayInput, y: ArrayInput) -> FloatArray:

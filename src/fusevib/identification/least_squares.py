@@ -337,7 +337,7 @@ def _fit_simulation_each(
     gram = FilteredGram(filters, m, m_ext, p)
     ZZ = np.zeros((m + p, m + p))  # sum [u, y] [u, y]^T
     chunk = max(MIN_CHUNK_SAMPLES, int(CHUNK_BYTES // (8 * n_sig * m_ext)))
-    chunk -= chunk % SHARED_BLOCK  # whole filter blocks, which the filters fill in place
+    chunk = max(SHARED_BLOCK, chunk - chunk % SHARED_BLOCK)  # whole blocks, filled in place
     distinct = filters.poles[~filters.imaginary].astype(complex)
     for e, (u_all, y_all) in enumerate(zip(u, y, strict=True)):
         carry = None

@@ -36,7 +36,11 @@ def robust_cholesky(gram: FloatArray, *, lower: bool = True) -> FloatArray:
     )
 
 
-def lstsq(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Minimum-norm least-squares solution of ``a x = b`` (``numpy.linalg.lstsq``)."""
-    solution: FloatArray = np.asarray(np.linalg.lstsq(a, b, rcond=None)[0], dtype=float)
+def lstsq(a: FloatArray, b: FloatArray, *, rcond: float | None = None) -> FloatArray:
+    """Minimum-norm least-squares solution of ``a x = b`` (``numpy.linalg.lstsq``).
+
+    ``rcond``: singular values below it times the largest count as zero; by default
+    ``eps * max(a.shape)``, numpy's choice.
+    """
+    solution: FloatArray = np.asarray(np.linalg.lstsq(a, b, rcond=rcond)[0], dtype=float)
     return solution

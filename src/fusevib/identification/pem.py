@@ -158,9 +158,9 @@ def _levenberg_marquardt(
         r, H, g = _normal_equations(problem, theta)
     if not (np.all(np.isfinite(H)) and np.all(np.isfinite(g))):
         raise ModelError(
-            "model: the sensitivities of the starting model's simulation overflow on these "
-            "data (it grows nearly without bound over the record); start from a model that "
-            "fits them, or use criterion='prediction'"
+            "model: the normal equations of the starting model overflow on these data (its "
+            "response grows nearly without bound over the record); start from a model that "
+            "fits them better"
         )
     cost = float(r @ r)
     evaluations, jacobians = 1, 1
@@ -188,14 +188,18 @@ def _levenberg_marquardt(
             rho = float((cost - new_cost) / predicted)
             small_step = np.linalg.norm(step_s) <= xtol * (np.linalg.norm(scale * theta) + xtol)
             small_gain = cost - new_cost <= ftol * cost
-            theta, cost = trial, new_cost
             if small_step or small_gain:
-                return _Outcome(theta, evaluations, jacobians, True)
+                return _Outcome(trial, evaluations, jacobians, True)
             with np.errstate(over="ignore", invalid="ignore"):  # checked below
-                r, H, g = _normal_equations(problem, theta)
+                linearised = _normal_equations(problem, trial)
             jacobians += 1
-            if not (np.all(np.isfinite(H)) and np.all(np.isfinite(g))):  # keep the last good
-                return _Outcome(theta, evaluations, jacobians, False)
+            if not (np.all(np.isfinite(linearised[1])) and np.all(np.isfinite(linearised[2]))):
+                lam, nu = lam * nu, 2 * nu  # no Jacobian there: refuse the step, damp more
+                if lam > 1e16:
+                    return _Outcome(theta, evaluations, jacobians, False)
+                continue
+            theta, cost = trial, new_cost
+            r, H, g = linearised
             lam = max(lam * max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3.0), 1e-12)
             nu = 2.0
         else:

@@ -179,13 +179,21 @@ def pole_derivatives(
     rotation = np.array([[0.0, 1.0], [-1.0, 0.0]])
     for k, (a, b) in enumerate(_pair_values(theta, pairs, stable)):
         block = np.array([[a, b], [-b, a]])
-        if stable:  # r = exp(-exp(s)): dr/ds = -exp(s) r; d/dphi rotates by 90 degrees
-            out.append((2 * k, -np.exp(theta[2 * k]) * block))
+        if stable:
+            # r = exp(-exp(s)), so dr/ds = -exp(s - exp(s)), formed in one exponent: for large
+            # s, exp(s) r would be inf * 0. Held at PAIR_BOUND, r does not move with s.
+            s_k, phi = float(theta[2 * k]), float(theta[2 * k + 1])
+            with np.errstate(over="ignore"):
+                slope = 0.0 if s_k < PAIR_BOUND else -np.exp(s_k - np.exp(s_k))
+            turn = np.array([[np.cos(phi), np.sin(phi)], [-np.sin(phi), np.cos(phi)]])
+            out.append((2 * k, slope * turn))
             out.append((2 * k, block @ rotation))
         else:
             out.append((2 * k, np.eye(2)))
             out.append((2 * k, rotation))
     for k in range(reals):
         t = theta[2 * pairs + k]
-        out.append((2 * pairs + k, np.array([[1.0 - np.tanh(t) ** 2 if stable else 1.0]])))
+        held = stable and abs(t) > REAL_BOUND  # tanh held at the bound does not move with t
+        slope = 0.0 if held else (1.0 - np.tanh(t) ** 2 if stable else 1.0)
+        out.append((2 * pairs + k, np.array([[slope]])))
     return out
