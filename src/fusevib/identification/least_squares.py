@@ -162,9 +162,9 @@ class ModalFilters:
 
 #: Memory (bytes) of the filtered-signal array per chunk of a record: a long record is
 #: filtered and accumulated into the normal equations a chunk at a time, so memory does not
-#: grow with its length. A chunk small enough to stay in the processor's cache between its
-#: filtering and its products is faster: 300,000 samples x 60 inputs, 10 states, took 6.9 s
-#: in chunks of 8 MiB against 8.8 s in chunks of 64 MiB (on a 35.8 MiB L3).
+#: grow with its length. With the signals laid out channels first, 8 MiB and 64 MiB ran alike
+#: (300,000 samples x 60 inputs, 10 states: 3.5 to 4.2 s each, three runs of both), so the
+#: smaller, which also fits this machine's 35.8 MiB cache, is kept.
 CHUNK_BYTES = 8 * 2**20
 #: The fewest samples per chunk.
 MIN_CHUNK_SAMPLES = 4096
