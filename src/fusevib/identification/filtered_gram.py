@@ -65,13 +65,9 @@ class FilteredGram:
         self, filters: ModalFilters, n_inputs: int, n_columns: int, n_outputs: int = 0
     ) -> None:
         self.m, self.m_ext = n_inputs, n_columns
-        distinct = np.flatnonzero(~filters.imaginary)  # slot of each pole's real part
-        self.slots = distinct
-        self.poles: ComplexArray = filters.poles[distinct].astype(complex)
-        self.has_imag = np.array(
-            [s + 1 < filters.poles.size and bool(filters.imaginary[s + 1]) for s in distinct],
-            dtype=bool,
-        )
+        self.slots = filters.slots  # signal of each pole's real part
+        self.poles: ComplexArray = filters.poles[self.slots].astype(complex)
+        self.has_imag = filters.has_imag
         self.n_signals = filters.poles.size
         lam = self.poles
         near = np.minimum(

@@ -50,6 +50,17 @@ class ModalFilters:
     imaginary: np.ndarray
     T: FloatArray
 
+    @property
+    def slots(self) -> np.ndarray:
+        """Signal index of each filter's real part: one per real pole and per complex pair."""
+        return np.flatnonzero(~self.imaginary)
+
+    @property
+    def has_imag(self) -> np.ndarray:
+        """Whether each filter (:attr:`slots`) has an imaginary signal, the one after its slot."""
+        following = np.append(self.imaginary[1:], False)
+        return np.asarray(following[self.slots], dtype=bool)
+
     @classmethod
     def from_matrices(cls, A: FloatArray, C: FloatArray) -> ModalFilters:
         """Build the filters from the modes of ``A`` and their share of ``C``.
@@ -127,13 +138,12 @@ class ModalFilters:
         ndarray, shape (n_filters, n_inputs), complex
             The state after the last sample, to carry into the next chunk.
         """
-        distinct = np.flatnonzero(~self.imaginary)  # one filter per real pole and complex pair
-        has_imag = [s + 1 < self.imaginary.size and bool(self.imaginary[s + 1]) for s in distinct]
+        slots = self.slots
         return filter_shared_into(
-            self.poles[distinct].astype(complex),
+            self.poles[slots].astype(complex),
             np.ascontiguousarray(u.T),
-            [out[s] for s in distinct],
-            [out[s + 1] if imag else None for s, imag in zip(distinct, has_imag, strict=True)],
+            [out[s] for s in slots],
+            [out[s + 1] if imag else None for s, imag in zip(slots, self.has_imag, strict=True)],
             carry,
         )
 
@@ -147,16 +157,14 @@ class ModalFilters:
             imaginary part for the second signal of a complex pair.
         """
         k = np.arange(offset, offset + n_samples)[None, :]
-        distinct = np.flatnonzero(~self.imaginary)  # one power per real pole and complex pair
-        poles = self.poles[distinct].astype(complex)
+        slots = self.slots  # one power per real pole and complex pair
+        poles = self.poles[slots].astype(complex)
         zero = poles == 0
         powers = np.exp(np.log(np.where(zero, 1.0, poles))[:, None] * k)
         powers[zero] = (k == 0).astype(float)
         values: FloatArray = np.empty((self.poles.size, n_samples))
-        values[distinct] = powers.real
-        pairs = distinct[distinct + 1 < self.poles.size]
-        pairs = pairs[self.imaginary[pairs + 1]]
-        values[pairs + 1] = powers[np.isin(distinct, pairs)].imag
+        values[slots] = powers.real
+        values[slots[self.has_imag] + 1] = powers[self.has_imag].imag
         return values
 
 
@@ -338,7 +346,7 @@ def _fit_simulation_each(
     ZZ = np.zeros((m + p, m + p))  # sum [u, y] [u, y]^T
     chunk = max(MIN_CHUNK_SAMPLES, int(CHUNK_BYTES // (8 * n_sig * m_ext)))
     chunk = max(SHARED_BLOCK, chunk - chunk % SHARED_BLOCK)  # whole blocks, filled in place
-    distinct = filters.poles[~filters.imaginary].astype(complex)
+    distinct = gram.poles  # one per real pole and complex pair
     for e, (u_all, y_all) in enumerate(zip(u, y, strict=True)):
         carry = None
         for start in range(0, u_all.shape[0], chunk):  # one chunk unless the record is long

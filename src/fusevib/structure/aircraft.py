@@ -312,6 +312,7 @@ class AircraftConfig:
     rayleigh: tuple[float, float] | None = None
     horizontal_tail: LiftingSurface | None = None
     vertical_tail: LiftingSurface | None = None
+    flight: FlightCondition | None = None
 
     @property
     def tail_names(self) -> tuple[str, ...]:
@@ -319,8 +320,6 @@ class AircraftConfig:
         return tuple(
             name for name in ("horizontal_tail", "vertical_tail") if getattr(self, name) is not None
         )
-
-    flight: FlightCondition | None = None
 
     def modal_damping(self, omega_rad_s: np.ndarray) -> np.ndarray:
         """Return the modal damping terms ``2 zeta_r omega_r`` (1/s) of modes at ``omega_rad_s``.
