@@ -19,11 +19,11 @@ integrators and open-loop-unstable plants). ``B``, ``C``, ``D`` (when estimated)
 be stable, and it is kept so: a step that would make it unstable is rejected (with an unstable
 predictor the initial state's growing free response would fit the end of the record).
 
-The optimiser (:class:`Solver`) is by default Levenberg-Marquardt with Marquardt's diagonal
-scaling on the Gauss-Newton normal equations, whose matrix ``J^T J`` is assembled from the
-analytic forward sensitivities (:mod:`fusevib.identification.pem_gradient`) without forming
-the Jacobian: one iteration costs one batched filtering of the data and one Gram matrix,
-instead of one simulation per parameter.
+The optimiser (:class:`Solver`) is by default Levenberg-Marquardt
+(:func:`~fusevib.identification.pem_solvers.levenberg_marquardt`) on the Gauss-Newton normal
+equations, whose matrix ``J^T J`` is assembled from the analytic forward sensitivities
+(:mod:`fusevib.identification.pem_gradient`) without forming the Jacobian: one iteration costs
+one batched filtering of the data and one Gram matrix, instead of one simulation per parameter.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_
 from fusevib.identification.experiments import as_records
 from fusevib.identification.pem_gradient import Problem
 from fusevib.identification.pem_parameters import Layout, modal_form, poles_to_theta
+from fusevib.identification.pem_solvers import levenberg_marquardt, scipy_least_squares
 
 
 class Criterion(enum.Enum):
@@ -104,138 +105,6 @@ class Refinement:
     stable: bool = True
 
 
-@dataclass(frozen=True)
-class _Outcome:
-    theta: FloatArray
-    evaluations: int
-    jacobians: int
-    converged: bool
-
-
-def _finite_difference(problem: Problem, theta: FloatArray, r: FloatArray) -> FloatArray:
-    """Forward-difference Jacobian (the fallback when ``A - K C`` is defective)."""
-    J = np.empty((r.size, theta.size))
-    for t in range(theta.size):
-        step = 1e-7 * max(1.0, abs(theta[t]))
-        shifted = theta.copy()
-        shifted[t] += step
-        J[:, t] = (problem.residual(shifted) - r) / step
-    return J
-
-
-def _normal_equations(
-    problem: Problem, theta: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Residuals, ``J^T J`` and ``J^T r`` at ``theta`` (analytic, else finite differences)."""
-    lin = problem.linearise(theta)
-    if lin is not None:
-        H, g = lin.normal_equations()
-        return lin.residual, H, g
-    r = problem.residual(theta)
-    J = _finite_difference(problem, theta, r)
-    return r, J.T @ J, J.T @ r
-
-
-def _levenberg_marquardt(
-    problem: Problem,
-    theta0: FloatArray,
-    max_evaluations: int,
-    *,
-    ftol: float,
-    xtol: float = 1e-10,
-) -> _Outcome:
-    """Minimise ``||r||^2`` by Levenberg-Marquardt (Nielsen's damping update).
-
-    The step solves ``(H + lam diag(H)) d = -g`` (Marquardt's scaling makes it invariant to
-    the parameters' units). A step is kept only if it lowers the cost, so the result is never
-    worse than the start. Stops when a kept step lowers the cost by less than ``ftol`` of it,
-    or moves the scaled parameters by less than ``xtol`` of their norm.
-    """
-    import scipy.linalg
-
-    theta = theta0.copy()
-    with np.errstate(over="ignore", invalid="ignore"):  # checked below
-        r, H, g = _normal_equations(problem, theta)
-    if not (np.all(np.isfinite(H)) and np.all(np.isfinite(g))):
-        raise ModelError(
-            "model: the normal equations of the starting model overflow on these data (its "
-            "response grows nearly without bound over the record); start from a model that "
-            "fits them better"
-        )
-    cost = float(r @ r)
-    evaluations, jacobians = 1, 1
-    lam, nu = 1e-3, 2.0
-    while evaluations < max_evaluations:
-        scale = np.sqrt(np.diag(H))
-        scale[scale <= 1e-300] = 1.0
-        Hs = H / scale[:, None] / scale[None, :]
-        gs = g / scale
-        try:
-            factor = scipy.linalg.cho_factor(Hs + lam * np.eye(theta.size))
-        except np.linalg.LinAlgError:  # not positive definite in floating point: damp more
-            lam, nu = lam * nu, 2 * nu
-            if lam > 1e16:
-                return _Outcome(theta, evaluations, jacobians, False)
-            continue
-        step_s = -scipy.linalg.cho_solve(factor, gs)
-        step = step_s / scale
-        predicted = -(2.0 * gs @ step_s + step_s @ Hs @ step_s)  # reduction of ||r||^2
-        trial = theta + step
-        r_new = problem.residual(trial)
-        evaluations += 1
-        new_cost = float(r_new @ r_new) if np.all(np.isfinite(r_new)) else np.inf
-        if new_cost < cost and predicted > 0:
-            rho = float((cost - new_cost) / predicted)
-            small_step = np.linalg.norm(step_s) <= xtol * (np.linalg.norm(scale * theta) + xtol)
-            small_gain = cost - new_cost <= ftol * cost
-            if small_step or small_gain:
-                return _Outcome(trial, evaluations, jacobians, True)
-            with np.errstate(over="ignore", invalid="ignore"):  # checked below
-                linearised = _normal_equations(problem, trial)
-            jacobians += 1
-            if not (np.all(np.isfinite(linearised[1])) and np.all(np.isfinite(linearised[2]))):
-                lam, nu = lam * nu, 2 * nu  # no Jacobian there: refuse the step, damp more
-                if lam > 1e16:
-                    return _Outcome(theta, evaluations, jacobians, False)
-                continue
-            theta, cost = trial, new_cost
-            r, H, g = linearised
-            lam = max(lam * max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3.0), 1e-12)
-            nu = 2.0
-        else:
-            lam, nu = lam * nu, 2 * nu
-            if lam > 1e16 or not np.isfinite(lam):
-                return _Outcome(theta, evaluations, jacobians, True)
-    return _Outcome(theta, evaluations, jacobians, False)
-
-
-def _scipy(problem: Problem, theta0: FloatArray, max_evaluations: int, analytic: bool) -> _Outcome:
-    """``scipy.optimize.least_squares`` (trust-region reflective), analytic or 2-point Jacobian."""
-    import scipy.optimize
-
-    def residual(theta: FloatArray) -> FloatArray:
-        r = problem.residual(theta)
-        return r if np.all(np.isfinite(r)) else np.full(r.size, 1e6)
-
-    def jacobian(theta: FloatArray) -> FloatArray:
-        lin = problem.linearise(theta)
-        if lin is not None:
-            return lin.jacobian()
-        return _finite_difference(problem, theta, residual(theta))
-
-    if analytic:
-        result = scipy.optimize.least_squares(
-            residual, theta0, jac=jacobian, method="trf", x_scale="jac", max_nfev=max_evaluations
-        )
-    else:
-        result = scipy.optimize.least_squares(
-            residual, theta0, jac="2-point", method="trf", x_scale="jac", max_nfev=max_evaluations
-        )
-    r0 = residual(theta0)
-    theta = result.x if np.sum(result.fun**2) <= np.sum(r0**2) else theta0
-    return _Outcome(theta, int(result.nfev), int(result.njev or 0), bool(result.success))
-
-
 def refine(
     model: StateSpaceModel,
     u: ArrayInput | Sequence[ArrayInput],
@@ -280,8 +149,9 @@ def refine(
     solver : Solver, default LEVENBERG_MARQUARDT
         The optimiser.
     tolerance : float, default 1e-4
-        Levenberg-Marquardt stops when a step lowers the cost by less than this fraction of
-        it (MATLAB ``ssest``'s default tolerance, 0.01 %), or moves the scaled parameters by
+        Levenberg-Marquardt stops when the improvement the next Gauss-Newton step predicts
+        is less than this fraction of the cost (MATLAB ``ssest``'s ``Tolerance``, whose
+        default is 0.01 % of expected improvement), or a step moves the scaled parameters by
         less than ``1e-10`` of their norm.
 
     Returns
@@ -338,9 +208,11 @@ def refine(
             "use criterion='prediction'"
         )
     if solver is Solver.LEVENBERG_MARQUARDT:
-        outcome = _levenberg_marquardt(problem, theta0, max_evaluations, ftol=tolerance)
+        outcome = levenberg_marquardt(problem, theta0, max_evaluations, ftol=tolerance)
     else:
-        outcome = _scipy(problem, theta0, max_evaluations, solver is Solver.SCIPY_TRF)
+        outcome = scipy_least_squares(
+            problem, theta0, max_evaluations, analytic=solver is Solver.SCIPY_TRF
+        )
     A, B, C, D, K, xs = problem.matrices(outcome.theta)
     refined = model.replace(
         A=A,
