@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 import warnings
 
 import numpy as np
@@ -200,18 +199,6 @@ def test_noise_free_data_give_the_system_to_rounding(rng: np.random.Generator) -
     assert match_poles(est.model_.poles(), system.poles) < 1e-8
     u_val = rng.standard_normal((1000, 2))
     assert min(compare(est.model_, u_val, system.simulate(u_val)).fit_percent.values()) > 99.9999
-
-
-def test_validation_order_grid_is_exhaustive_then_geometric() -> None:
-    from fusevib.identification.estimator import EXHAUSTIVE_ORDERS, _order_grid
-
-    grid = _order_grid(40)
-    assert grid[:EXHAUSTIVE_ORDERS] == list(range(1, EXHAUSTIVE_ORDERS + 1))
-    assert grid[-1] == 40
-    tail = grid[EXHAUSTIVE_ORDERS - 1 : -1]  # from the last exhaustive order, before the clamp
-    steps = [b / a for a, b in itertools.pairwise(tail)]
-    assert all(1.2 <= r <= 1.3 for r in steps)
-    assert _order_grid(5) == [1, 2, 3, 4, 5]
 
 
 def test_an_automatic_order_at_its_cap_warns(rng: np.random.Generator) -> None:

@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 
 from fusevib.identification import SubspaceID
-from fusevib.identification.estimator import VALIDATION_TOLERANCE_PERCENT
+from fusevib.identification.order_selection import VALIDATION_TOLERANCE_PERCENT
 from fusevib.identification.pem import Criterion
 from fusevib.identification.refine_choice import refinement_helps
 from fusevib.identification.subspace import StabilityWarning

@@ -24,13 +24,10 @@ from fusevib.core.base import clone
 from fusevib.core.exceptions import ModelError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import FloatArray
-from fusevib.identification.estimator import (
-    HOLDOUT_FRACTION,
-    VALIDATION_TOLERANCE_PERCENT,
-    SubspaceID,
-)
+from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.initial_state import fit_initial_state
 from fusevib.identification.metrics import fit_percent
+from fusevib.identification.order_selection import HOLDOUT_FRACTION, VALIDATION_TOLERANCE_PERCENT
 from fusevib.identification.pem import Criterion, refine
 from fusevib.identification.subspace import StabilityWarning
 
