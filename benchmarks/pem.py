@@ -37,6 +37,8 @@ import argparse
 import multiprocessing
 import os
 import queue
+import signal
+import sys
 import time
 import warnings
 from dataclasses import dataclass
@@ -163,7 +165,9 @@ def run(
         os.environ.update(dict.fromkeys(THREAD_VARIABLES, threads))
     context = multiprocessing.get_context("spawn")
     out = context.Queue()
-    child = context.Process(target=_child, args=(number, criterion, solver, out))
+    # Daemonic: ended when this process exits, also on SIGTERM (see main), so a killed run
+    # leaves no refinement behind to load the machine's next timing.
+    child = context.Process(target=_child, args=(number, criterion, solver, out), daemon=True)
     child.start()
     for name, value in saved.items():
         if value is None:
@@ -193,6 +197,8 @@ def main() -> None:
     parser.add_argument("--cap", type=float, default=150.0, help="wall-time cap per run, s")
     parser.add_argument("--record", action="store_true", help="store the table for the report")
     args = parser.parse_args()
+    # SIGTERM (kill, timeout) exits through SystemExit, so the daemonic child is ended too.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     header = [
         "case",
         "criterion",
