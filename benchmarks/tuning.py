@@ -14,6 +14,11 @@ validation record's initial state estimated by least squares for every model; fi
   (MOESP, N4SID, CVA) and direct term (with, without), scored on the validation data, which a
   user does not have; then simulation-error refinement of the five best of those, also
   scored on the validation data. The best of all is the row's "best hand-tuned" fit.
+- **Hand tuning scored on data it was not tuned on**: the best of some 300 settings scored on
+  the same few hundred validation samples is partly luck of the draw. So the same grid is also
+  tuned on the first half of the validation record and scored on the second, and the reverse;
+  the mean, minus the default's mean fit on the same halves, is what hand tuning would gain on
+  new data.
 
 - **Cross-validated tuning**, what a user can do without the validation data: for each
   horizon (automatic, and two and three times the automatic past horizon) and weighting, the
@@ -23,7 +28,7 @@ validation record's initial state estimated by least squares for every model; fi
   its validation fit reported.
 
 The gap is the oracle's fit minus the default's, in points. A positive gap above 1 is a miss of
-the issue's target, and is reported as one.
+the issue's target, and is reported as one, whichever way it is measured.
 
 Run: ``python benchmarks/tuning.py [--record]``.
 """
@@ -52,8 +57,10 @@ REFINED = 5
 FOLDS = 4
 
 
-def default_fit(u: np.ndarray, y: np.ndarray, uv: np.ndarray, yv: np.ndarray) -> tuple[float, str]:
-    """Validation fit of what ``fusevib identify --order auto`` gives, and what it chose."""
+def default_fit(
+    u: np.ndarray, y: np.ndarray, uv: np.ndarray, yv: np.ndarray
+) -> tuple[tuple[float, float, float], str]:
+    """Validation fits (whole record, each half) of ``fusevib identify --order auto``'s model."""
     names_u = [f"u{i}" for i in range(u.shape[1])]
     names_y = [f"y{i}" for i in range(y.shape[1])]
     record = TimeSignals(
@@ -74,14 +81,31 @@ def default_fit(u: np.ndarray, y: np.ndarray, uv: np.ndarray, yv: np.ndarray) ->
         f"order {est.order_}, horizon {est.horizon_[0]}/{est.horizon_[1]}, "
         f"D {'yes' if est.feedthrough_ else 'no'}, refined {'yes' if result.refined else 'no'}"
     )
-    return validation_fit(m.A, m.B, m.C, m.D, uv, yv), chosen
+    return halves_fit(m, uv, yv), chosen
+
+
+def halves_fit(model: object, uv: np.ndarray, yv: np.ndarray) -> tuple[float, float, float]:
+    """Validation fit on the whole validation record and on each of its halves."""
+    m = model
+    half = uv.shape[0] // 2
+    return (
+        validation_fit(m.A, m.B, m.C, m.D, uv, yv),  # type: ignore[attr-defined]
+        validation_fit(m.A, m.B, m.C, m.D, uv[:half], yv[:half]),  # type: ignore[attr-defined]
+        validation_fit(m.A, m.B, m.C, m.D, uv[half:], yv[half:]),  # type: ignore[attr-defined]
+    )
 
 
 def tuned_fit(
     u: np.ndarray, y: np.ndarray, uv: np.ndarray, yv: np.ndarray
-) -> tuple[float, str, int]:
-    """The best validation fit over the grid (and refinement of its best), and its settings."""
-    scored: list[tuple[float, str, object]] = []
+) -> tuple[float, str, int, tuple[float, float]]:
+    """The oracle: the best validation fit over the grid (and refinement of its best).
+
+    Returns the best fit on the whole validation record, its settings, the number of settings
+    that could be identified, and the fit of the settings chosen on one half of the validation
+    record scored on the other half (tuned on the first half and scored on the second, then
+    the reverse): what hand tuning gains on data it was not tuned on.
+    """
+    scored: list[tuple[tuple[float, float, float], str, object]] = []
     for order, horizon, method, feedthrough in itertools.product(
         ORDERS, HORIZONS, SubspaceMethod, (False, True)
     ):
@@ -93,27 +117,35 @@ def tuned_fit(
                 ).fit(u, y, dt=1.0)
             except Exception:  # a setting the data cannot support scores nothing
                 continue
-        m = est.model_
-        fit = validation_fit(m.A, m.B, m.C, m.D, uv, yv)
-        if np.isfinite(fit):
+        fits = halves_fit(est.model_, uv, yv)
+        if all(np.isfinite(fits)):
             label = (
                 f"order {order}, horizon {'auto' if horizon is None else horizon}, "
                 f"{method.value}, D {'yes' if feedthrough else 'no'}"
             )
-            scored.append((fit, label, m))
-    scored.sort(key=lambda entry: -entry[0])
-    best_fit, best_label, _ = scored[0]
-    for _fit, label, model in scored[:REFINED]:
+            scored.append((fits, label, est.model_))
+    n_tried = len(scored)
+    # Refine the five best by each score (the whole record, each half): refinement sees only
+    # the identification data, so a refined model is one more setting to choose among.
+    to_refine = {
+        id(entry[2]): entry
+        for k in range(3)
+        for entry in sorted(scored, key=lambda e: -e[0][k])[:REFINED]
+    }
+    for _fits, label, model in to_refine.values():
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
             try:
                 refined = refine(model, u, y, criterion=Criterion.SIMULATION).model  # type: ignore[arg-type]
             except Exception:
                 continue
-        fit_r = validation_fit(refined.A, refined.B, refined.C, refined.D, uv, yv)
-        if fit_r > best_fit:
-            best_fit, best_label = fit_r, f"{label}, refined"
-    return best_fit, best_label, len(scored)
+        fits = halves_fit(refined, uv, yv)
+        if all(np.isfinite(fits)):
+            scored.append((fits, f"{label}, refined", refined))
+    best_fits, best_label, _ = max(scored, key=lambda e: e[0][0])
+    on_second = max(scored, key=lambda e: e[0][1])[0][2]  # tuned on the first half
+    on_first = max(scored, key=lambda e: e[0][2])[0][1]  # tuned on the second half
+    return best_fits[0], best_label, n_tried, (on_first, on_second)
 
 
 def fold_fit(u: np.ndarray, y: np.ndarray, **settings: object) -> float:
@@ -181,21 +213,24 @@ def main() -> None:
     for name in RECORDS:
         u, y, uv, yv = split(name)
         start = time.perf_counter()
-        fit_default, chosen = default_fit(u, y, uv, yv)
-        fit_best, label, n_tried = tuned_fit(u, y, uv, yv)
+        fits_default, chosen = default_fit(u, y, uv, yv)
+        fit_best, label, n_tried, crossed = tuned_fit(u, y, uv, yv)
         fit_cv, label_cv = cross_validated_fit(u, y, uv, yv)
+        # Tuned on one half, scored on the other, against the default on the same halves.
+        crossed_gap = float(np.mean(crossed)) - float(np.mean(fits_default[1:]))
         rows.append(
             [
                 name,
-                f"{fit_default:.1f}",
+                f"{fits_default[0]:.1f}",
                 chosen,
                 f"{fit_best:.1f}",
                 label,
-                f"{fit_best - fit_default:+.1f}",
+                f"{fit_best - fits_default[0]:+.1f}",
                 str(n_tried),
+                f"{crossed_gap:+.1f}",
                 f"{fit_cv:.1f}",
                 label_cv,
-                f"{fit_cv - fit_default:+.1f}",
+                f"{fit_cv - fits_default[0]:+.1f}",
             ]
         )
         print(" | ".join(rows[-1]), f"({time.perf_counter() - start:.0f} s)", flush=True)
@@ -210,20 +245,24 @@ def main() -> None:
                 "default fit",
                 "default chose",
                 "best hand-tuned fit",
-                "its settings",
+                "hand-tuned settings",
                 "gap (points)",
                 "settings tried",
+                "gap tuned on one validation half, scored on the other (points)",
                 "cross-validated tuning fit",
-                "its settings",
-                "its gap (points)",
+                "cross-validated settings",
+                "cross-validated gap (points)",
             ],
             rows,
             "Protocol of benchmarks/real_data.py. Hand tuning: orders 1-12 x horizons (auto, 5, "
             "10, 20, 30) x MOESP/N4SID/CVA x with/without D, scored on the validation data (an "
             f"oracle), then simulation-error refinement of its {REFINED} best; the default "
-            "sees only the identification data. Cross-validated tuning: horizons (auto, 2x and "
-            "3x the automatic past) x MOESP/N4SID/CVA, each with the default's held-out order "
-            f"and D, the best by mean fit over {FOLDS} blocked folds of the identification data.",
+            "sees only the identification data. Gap tuned on one half: the hand tuning chosen "
+            "on the first half of the validation record scored on the second and the reverse, "
+            "the mean, minus the default's mean fit on the same halves. Cross-validated "
+            "tuning: horizons (auto, 2x and 3x the automatic past) x MOESP/N4SID/CVA, each with "
+            "the default's held-out order and D, the best by mean fit over "
+            f"{FOLDS} blocked folds of the identification data.",
         )
 
 
