@@ -7,7 +7,7 @@ from fusevib.core.exceptions import ModelError, ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.metrics import compare
-from fusevib.identification.pem import Criterion, refine
+from fusevib.identification.pem import Criterion, keep_stable, refine
 
 from .conftest import DT_3DOF_S, noisy, three_dof
 
@@ -70,3 +70,16 @@ def test_a_start_whose_normal_equations_overflow_is_refused_by_name() -> None:
     u[0] = 1e-3
     with pytest.raises(ModelError, match="model: the normal equations of the starting model"):
         refine(model, u, np.zeros((1020, 1)), stable=False, estimate_x0=False)
+
+
+def test_a_stable_start_is_refined_stable_under_the_simulation_criterion() -> None:
+    inside = StateSpaceModel(
+        np.diag([0.9, -0.5]), np.ones((2, 1)), np.ones((1, 2)), np.zeros((1, 1)), dt=1.0
+    )
+    on_circle = inside.replace(A=np.diag([1.0, 0.5]))  # an integrator
+    outside = inside.replace(A=np.diag([1.2, 0.5]))
+    assert keep_stable(inside, Criterion.SIMULATION, requested=False)
+    assert not keep_stable(inside, Criterion.PREDICTION, requested=False)
+    assert not keep_stable(on_circle, Criterion.SIMULATION, requested=False)
+    assert not keep_stable(outside, Criterion.SIMULATION, requested=False)
+    assert keep_stable(outside, Criterion.PREDICTION, requested=True)

@@ -19,11 +19,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fusevib.core.signals import TimeSignals
+from fusevib.core.statespace import StateSpaceModel
 from fusevib.identification import SubspaceID
 from fusevib.identification.initial_state import estimate_initial_state
-from fusevib.identification.pem import refine
+from fusevib.identification.pem import Criterion, refine
 from fusevib.identification.simulation import discrete_response
 from fusevib.identification.subspace import StabilityWarning
+from fusevib.identification.workflow import identify_signals
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "daisy"
 
@@ -90,3 +93,37 @@ def test_refining_a_model_that_grows_over_the_record_stops_at_its_last_finite_st
     assert np.isfinite(result.cost_after)
     assert result.cost_after < result.cost_before
     assert np.max(np.abs(np.linalg.eigvals(result.model.A))) < 1.0
+
+
+def test_the_default_pipeline_refines_the_dryer_and_keeps_it_stable() -> None:
+    # What ``fusevib identify --order auto`` runs. The held-out part says refinement helps;
+    # the start is stable, so simulation-error refinement keeps every pole inside the circle
+    # (free, they left it to follow the record's slow drift), and the refined model validates
+    # better than the subspace model it started from.
+    file, inputs, outputs, _ = RECORDS["dryer"]
+    table = np.loadtxt(DATA / file)
+    n_id = int(0.7 * table.shape[0])
+    z = table - table[:n_id].mean(axis=0)
+    names = [f"c{k}" for k in range(table.shape[1])]
+    record = TimeSignals(np.arange(n_id, dtype=float), z[:n_id], tuple(names))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StabilityWarning)
+        result = identify_signals(
+            [record],
+            [names[k] for k in inputs],
+            [names[k] for k in outputs],
+            refine_criterion=Criterion.SIMULATION,
+            refine_if_it_helps=True,
+        )
+    assert result.refined
+    provenance = result.stored.provenance
+    assert provenance["refinement"]["stable"] is True
+    refined = result.stored.model
+    assert np.max(np.abs(refined.poles())) < 1.0
+    uv, yv = z[n_id:, inputs], z[n_id:, outputs]
+
+    def validation(model: StateSpaceModel) -> float:
+        y_hat, _ = discrete_response(model, uv, estimate_initial_state(model, uv, yv))
+        return float(100.0 * (1.0 - np.linalg.norm(yv - y_hat) / np.linalg.norm(yv - yv.mean())))
+
+    assert validation(refined) > validation(result.estimator.model_) + 1.0

@@ -105,6 +105,35 @@ class Refinement:
     stable: bool = True
 
 
+def keep_stable(model: StateSpaceModel, criterion: Criterion, *, requested: bool) -> bool:
+    """Return the ``stable`` argument for refining ``model``: ``requested``, or the start's own.
+
+    Under the simulation criterion a start whose poles are all strictly inside the unit circle
+    is refined with ``stable=True``: an unstable model's simulation diverges, so its fit to a
+    finite record is no evidence for it (on the measured dryer record, free poles left the
+    circle to follow slow drift, and lost validation fit). A start with a pole on or outside
+    the circle (an integrator, an unstable plant), or the prediction criterion (whose
+    predictor is stable whatever ``A``), leaves the poles free unless ``requested``.
+
+    Parameters
+    ----------
+    model : StateSpaceModel
+        The starting model (discrete time).
+    criterion : Criterion
+        What the refinement minimises.
+    requested : bool
+        The user asked for a stable model.
+
+    Returns
+    -------
+    bool
+    """
+    if requested:
+        return True
+    inside = bool(np.all(np.abs(np.linalg.eigvals(model.A)) < 1.0))
+    return criterion is Criterion.SIMULATION and inside
+
+
 def refine(
     model: StateSpaceModel,
     u: ArrayInput | Sequence[ArrayInput],

@@ -28,7 +28,7 @@ from fusevib.identification.estimator import SubspaceID
 from fusevib.identification.initial_state import fit_initial_state
 from fusevib.identification.metrics import fit_percent
 from fusevib.identification.order_selection import HOLDOUT_FRACTION, VALIDATION_TOLERANCE_PERCENT
-from fusevib.identification.pem import Criterion, refine
+from fusevib.identification.pem import Criterion, keep_stable, refine
 from fusevib.identification.subspace import StabilityWarning
 
 
@@ -109,7 +109,12 @@ def refinement_helps(
     before = _held_out_fit(base, held_u, held_y)
     try:
         refined = refine(
-            base, train_u, train_y, criterion=criterion, x0=x0, stable=bool(fitted.stable)
+            base,
+            train_u,
+            train_y,
+            criterion=criterion,
+            x0=x0,
+            stable=keep_stable(base, criterion, requested=bool(fitted.stable)),
         ).model
     except ModelError:  # a start refinement cannot use (repeated poles, unstable predictor)
         return RefinementChoice(

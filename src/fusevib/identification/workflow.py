@@ -19,7 +19,7 @@ from fusevib.core.validation import FloatArray
 from fusevib.identification.conversion import modal_parameters
 from fusevib.identification.estimator import OrderCriterion, SubspaceID
 from fusevib.identification.metrics import Comparison, compare, fit_percent
-from fusevib.identification.pem import Criterion, refine
+from fusevib.identification.pem import Criterion, keep_stable, refine
 from fusevib.identification.refine_choice import refinement_helps
 from fusevib.identification.simulation import discrete_response
 from fusevib.identification.subspace import SubspaceMethod
@@ -90,7 +90,10 @@ def identify_signals(
     estimator : SubspaceID, optional
         How to identify (cloned, so the one given stays unfitted); ``SubspaceID()`` by default.
     refine_criterion : Criterion, optional
-        Refine the subspace model by prediction-error minimisation of this criterion.
+        Refine the subspace model by prediction-error minimisation of this criterion. Its
+        poles are kept inside the unit circle when the estimator's ``stable`` asks for it, or
+        when the criterion is simulation and the subspace model is stable
+        (:func:`~fusevib.identification.pem.keep_stable`).
     refine_if_it_helps : bool, default False
         Refine only if refinement improves the fit on a held-out part of the data
         (:func:`~fusevib.identification.refine_choice.refinement_helps`); the comparison is
@@ -169,7 +172,7 @@ def identify_signals(
             ys,
             criterion=refine_criterion,
             x0=x0 if len(us) > 1 else x0[0],
-            stable=bool(params["stable"]),
+            stable=keep_stable(model, refine_criterion, requested=bool(params["stable"])),
         )
         model, x0 = result.model, result.x0
         provenance["refinement"] = {
