@@ -34,7 +34,7 @@ Memory: the outputs, ``8 p`` bytes per record and sample, and one pass's work ar
 elementwise passes per sample are memory-bound numpy calls; the two GEMMs run at BLAS speed.
 
 A model whose state matrix couples more than two states is not in this form: use
-:func:`fusevib.core.recursion.propagate` (:func:`fusevib.analysis.transient.simulate_many`
+:func:`fusevib.core.propagation.propagate` (:func:`fusevib.analysis.transient.simulate_many`
 chooses by itself).
 """
 

@@ -30,7 +30,7 @@ import scipy.linalg
 from fusevib.analysis.modal_recursion import RECORDS_PER_PASS, ModalRecursion, block_structure
 from fusevib.core.discrete import discrete_response
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.recursion import OutputPropagator, propagate, propagate_outputs
+from fusevib.core.propagation import OutputPropagator, propagate, propagate_outputs
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import (
@@ -193,7 +193,7 @@ def simulate_many(
     :class:`fusevib.analysis.modal_recursion.ModalRecursion`: records of equal length are
     stacked and run together, the forcing and the outputs of each time block one matrix
     product each, and the recursion vectorised across the records. Any other model goes
-    through the modal scan of :class:`fusevib.core.recursion.OutputPropagator`.
+    through the modal scan of :class:`fusevib.core.propagation.OutputPropagator`.
 
     Parameters
     ----------
@@ -291,7 +291,7 @@ def simulate(
         Initial state (rest by default).
     states : bool, default True
         Also return the state history. Without it the outputs are read straight from the
-        modal coordinates (:func:`fusevib.core.recursion.propagate_outputs`), several times
+        modal coordinates (:func:`fusevib.core.propagation.propagate_outputs`), several times
         faster for a model with many states and few outputs.
 
     Returns

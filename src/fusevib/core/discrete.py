@@ -1,7 +1,7 @@
 """The fast kernel that runs a discrete-time state-space model over a record.
 
 The state recursion ``x[k+1] = A x[k] + B u[k]`` runs in the modal coordinates of ``A`` by a
-blocked scan in matrix products (:func:`fusevib.core.recursion.propagate`), tens of times
+blocked scan in matrix products (:func:`fusevib.core.propagation.propagate`), tens of times
 faster than a Python loop over samples and exact to rounding.
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.core.recursion import propagate
+from fusevib.core.propagation import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from fusevib.core.recursion import MODAL_CONDITION_LIMIT
+from fusevib.core.propagation import MODAL_CONDITION_LIMIT
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray
 from fusevib.identification.linalg import lstsq

@@ -21,12 +21,8 @@ import numpy as np
 import scipy.linalg
 
 from fusevib.core.exceptions import ModelError, ValidationError
-from fusevib.core.recursion import (
-    MODAL_CONDITION_LIMIT,
-    SHARED_BLOCK,
-    filter_shared_into,
-    propagate,
-)
+from fusevib.core.propagation import MODAL_CONDITION_LIMIT, propagate
+from fusevib.core.recursion import SHARED_BLOCK, filter_shared_into
 from fusevib.core.validation import FloatArray
 from fusevib.identification.filtered_gram import FilteredGram
 

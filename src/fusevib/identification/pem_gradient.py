@@ -40,7 +40,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse
 
-from fusevib.core.recursion import BLOCK, first_order_scan, propagate
+from fusevib.core.propagation import propagate
+from fusevib.core.recursion import BLOCK, first_order_scan
 from fusevib.core.validation import FloatArray
 from fusevib.identification.pem_parameters import (
     MODAL_CONDITION_LIMIT,

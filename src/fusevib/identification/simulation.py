@@ -5,7 +5,7 @@ The state recursion ``x[k+1] = A x[k] + g[k]`` is run in the modal coordinates o
 blocked scan in matrix products (:mod:`fusevib.core.recursion`). This is tens of
 times faster than a Python loop over samples (``scipy.signal.dlsim``) and exact to rounding.
 A defective or nearly defective ``A`` falls back to the matrix-power scan
-(:func:`fusevib.core.recursion.propagate`).
+(:func:`fusevib.core.propagation.propagate`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 from fusevib.core.discrete import _discrete, discrete_response
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.recursion import propagate
+from fusevib.core.propagation import propagate
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_vector
 

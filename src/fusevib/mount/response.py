@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.recursion import propagate
+from fusevib.core.propagation import propagate
 from fusevib.core.validation import FloatArray, as_scalar, as_vector, readonly
 from fusevib.mount.dynamics import Axis, Configuration, closed_loop, discretize_mount
 from fusevib.mount.feedback import feedback_gain
