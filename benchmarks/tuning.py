@@ -125,26 +125,29 @@ def tuned_fit(
             )
             scored.append((fits, label, est.model_))
     n_tried = len(scored)
-    # Refine the five best by each score (the whole record, each half): refinement sees only
-    # the identification data, so a refined model is one more setting to choose among.
-    to_refine = {
-        id(entry[2]): entry
-        for k in range(3)
-        for entry in sorted(scored, key=lambda e: -e[0][k])[:REFINED]
-    }
-    for _fits, label, model in to_refine.values():
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
-            warnings.simplefilter("ignore")
-            try:
-                refined = refine(model, u, y, criterion=Criterion.SIMULATION).model  # type: ignore[arg-type]
-            except Exception:
-                continue
-        fits = halves_fit(refined, uv, yv)
-        if all(np.isfinite(fits)):
-            scored.append((fits, f"{label}, refined", refined))
-    best_fits, best_label, _ = max(scored, key=lambda e: e[0][0])
-    on_second = max(scored, key=lambda e: e[0][1])[0][2]  # tuned on the first half
-    on_first = max(scored, key=lambda e: e[0][2])[0][1]  # tuned on the second half
+    # Each choice (by the whole record, by the first half, by the second) refines its own five
+    # best: refinement sees only the identification data, so a refined model is one more
+    # setting, but which ones are refined must not depend on the half the choice is scored on.
+    refined_fits: dict[int, tuple[tuple[float, float, float], str]] = {}
+    pools = []
+    for k in range(3):
+        pool = list(scored)
+        for _fits, label, model in sorted(scored, key=lambda e: -e[0][k])[:REFINED]:
+            if id(model) not in refined_fits:
+                with warnings.catch_warnings(), np.errstate(all="ignore"):
+                    warnings.simplefilter("ignore")
+                    try:
+                        refined = refine(model, u, y, criterion=Criterion.SIMULATION).model  # type: ignore[arg-type]
+                        refined_fits[id(model)] = (halves_fit(refined, uv, yv), f"{label}, refined")
+                    except Exception:
+                        refined_fits[id(model)] = ((np.nan,) * 3, label)
+            fits_r, label_r = refined_fits[id(model)]
+            if all(np.isfinite(fits_r)):
+                pool.append((fits_r, label_r, None))
+        pools.append(pool)
+    best_fits, best_label, _ = max(pools[0], key=lambda e: e[0][0])
+    on_second = max(pools[1], key=lambda e: e[0][1])[0][2]  # tuned on the first half
+    on_first = max(pools[2], key=lambda e: e[0][2])[0][1]  # tuned on the second half
     return best_fits[0], best_label, n_tried, (on_first, on_second)
 
 

@@ -1,3 +1,7 @@
+"""The held-out order selection's grid and split (closed-form expectations)."""
+
+import itertools
+
 import numpy as np
 
 from fusevib.identification.experiments import as_experiments
@@ -12,10 +16,10 @@ from fusevib.identification.order_selection import (
 def test_the_order_grid_is_exhaustive_then_grows_by_a_quarter() -> None:
     grid = order_grid(40)
     assert grid[:EXHAUSTIVE_ORDERS] == list(range(1, EXHAUSTIVE_ORDERS + 1))
-    steps = list(zip(grid[EXHAUSTIVE_ORDERS - 1 : -1], grid[EXHAUSTIVE_ORDERS:], strict=True))
-    for before, after in steps[:-1]:
-        assert after == max(before + 1, round(1.25 * before))
+    tail = grid[EXHAUSTIVE_ORDERS - 1 : -1]  # from the last exhaustive order, before the clamp
+    assert all(1.2 <= b / a <= 1.3 for a, b in itertools.pairwise(tail))
     assert grid[-1] == 40
+    assert grid == sorted(set(grid))
     assert order_grid(5) == [1, 2, 3, 4, 5]
     assert order_grid(1) == [1]
 

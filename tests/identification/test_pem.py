@@ -83,3 +83,9 @@ def test_a_stable_start_is_refined_stable_under_the_simulation_criterion() -> No
     assert not keep_stable(on_circle, Criterion.SIMULATION, requested=False)
     assert not keep_stable(outside, Criterion.SIMULATION, requested=False)
     assert keep_stable(outside, Criterion.PREDICTION, requested=True)
+
+
+def test_keep_stable_refuses_a_continuous_model() -> None:
+    model = StateSpaceModel(-np.eye(1), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1)))
+    with pytest.raises(ValidationError, match="model: expected a discrete-time model"):
+        keep_stable(model, Criterion.SIMULATION, requested=False)

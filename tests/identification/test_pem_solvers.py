@@ -1,9 +1,9 @@
 """The refinement's Levenberg-Marquardt solver on literature test problems with known minima.
 
 The problems and their published minima are from Moré, Garbow & Hillstrom, "Testing
-unconstrained optimization software", ACM Trans. Math. Software 7 (1981) 17-41 (problems 8,
-10, 12 (Bard, Meyer, Jennrich & Sampson at m = 10), 15 (Kowalik & Osborne) and 16 (Brown &
-Dennis at m = 20)), each from its standard start. The minima are published to six
+unconstrained optimization software", ACM Trans. Math. Software 7 (1981) 17-41: problems 6
+(Jennrich & Sampson at m = 10), 8 (Bard), 10 (Meyer), 15 (Kowalik & Osborne) and 16 (Brown &
+Dennis at m = 20), each from its standard start. The minima are published to six
 significant figures; the full-precision reference is MINPACK's ``lmder`` (through
 ``scipy.optimize.least_squares(method="lm")``) run to round-off, an independent
 implementation.
@@ -19,6 +19,7 @@ import scipy.optimize
 
 from fusevib.identification.pem_solvers import (
     Linearised,
+    StartOverflowError,
     finite_difference,
     gauss_newton_gain,
     levenberg_marquardt,
@@ -125,3 +126,19 @@ def test_forward_differences_match_the_jacobian_of_a_closed_form() -> None:
     exact = -np.column_stack([i * np.exp(i * x[0]), i * np.exp(i * x[1])])
     J = finite_difference(_Problem(_jennrich_sampson), x, _jennrich_sampson(x))
     np.testing.assert_allclose(J, exact, rtol=1e-5)
+
+
+def test_a_start_at_the_minimum_stops_at_once() -> None:
+    f, start, _ = PROBLEMS["Bard"]
+    reference = scipy.optimize.least_squares(
+        f, start, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15
+    )
+    outcome = levenberg_marquardt(_Problem(f), reference.x, 100, ftol=1e-8)
+    assert outcome.converged
+    assert outcome.evaluations == 1
+    np.testing.assert_array_equal(outcome.theta, reference.x)
+
+
+def test_a_start_whose_normal_equations_overflow_is_refused() -> None:
+    with pytest.raises(StartOverflowError, match="theta0: the normal equations overflow"):
+        levenberg_marquardt(_Problem(lambda x: np.exp(x) * 1e300), np.array([800.0]), 10, ftol=1e-4)

@@ -81,7 +81,7 @@ def held_out_choices(
 ) -> dict[bool, tuple[int, dict[int, float]]]:
     """Return, per direct-term choice, the order to use and the held-out fit of each one tried.
 
-    The model is identified on the training part (:func:`_split`) and simulated on the
+    The model is identified on the training part (:func:`held_out_split`) and simulated on the
     held-out part from its least-squares initial state. A given order is the only one
     tried; an automatic one is the smallest within ``VALIDATION_TOLERANCE_PERCENT`` of
     the best (``OrderCriterion.VALIDATION``) or the singular-value order. Choices whose

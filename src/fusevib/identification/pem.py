@@ -41,7 +41,11 @@ from fusevib.core.validation import ArrayInput, FloatArray, as_signal_array, as_
 from fusevib.identification.experiments import as_records
 from fusevib.identification.pem_gradient import Problem
 from fusevib.identification.pem_parameters import Layout, modal_form, poles_to_theta
-from fusevib.identification.pem_solvers import levenberg_marquardt, scipy_least_squares
+from fusevib.identification.pem_solvers import (
+    StartOverflowError,
+    levenberg_marquardt,
+    scipy_least_squares,
+)
 
 
 class Criterion(enum.Enum):
@@ -113,7 +117,9 @@ def keep_stable(model: StateSpaceModel, criterion: Criterion, *, requested: bool
     finite record is no evidence for it (on the measured dryer record, free poles left the
     circle to follow slow drift, and lost validation fit). A start with a pole on or outside
     the circle (an integrator, an unstable plant), or the prediction criterion (whose
-    predictor is stable whatever ``A``), leaves the poles free unless ``requested``.
+    predictor is stable whatever ``A``), leaves the poles free unless ``requested``. The
+    test is strict (``|z| < 1``), with no margin: a pole a rounding above 1 is left free, as
+    identified.
 
     Parameters
     ----------
@@ -128,9 +134,11 @@ def keep_stable(model: StateSpaceModel, criterion: Criterion, *, requested: bool
     -------
     bool
     """
+    if not model.is_discrete:
+        raise ValidationError("model: expected a discrete-time model, got continuous time")
     if requested:
         return True
-    inside = bool(np.all(np.abs(np.linalg.eigvals(model.A)) < 1.0))
+    inside = bool(np.all(np.abs(model.poles()) < 1.0))
     return criterion is Criterion.SIMULATION and inside
 
 
@@ -237,7 +245,14 @@ def refine(
             "use criterion='prediction'"
         )
     if solver is Solver.LEVENBERG_MARQUARDT:
-        outcome = levenberg_marquardt(problem, theta0, max_evaluations, ftol=tolerance)
+        try:
+            outcome = levenberg_marquardt(problem, theta0, max_evaluations, ftol=tolerance)
+        except StartOverflowError as exc:
+            raise ModelError(
+                "model: the normal equations of the starting model overflow on these data (its "
+                "response grows nearly without bound over the record); start from a model that "
+                "fits them better"
+            ) from exc
     else:
         outcome = scipy_least_squares(
             problem, theta0, max_evaluations, analytic=solver is Solver.SCIPY_TRF

@@ -52,6 +52,10 @@ class LeastSquaresProblem(Protocol):
         ...
 
 
+class StartOverflowError(ModelError):
+    """The residuals' normal equations overflow at the starting parameters."""
+
+
 @dataclass(frozen=True)
 class Outcome:
     """Where a solver stopped.
@@ -73,7 +77,22 @@ class Outcome:
 
 
 def finite_difference(problem: LeastSquaresProblem, theta: FloatArray, r: FloatArray) -> FloatArray:
-    """Forward-difference Jacobian (the fallback when ``A - K C`` is defective)."""
+    """Forward-difference Jacobian (the fallback when ``A - K C`` is defective).
+
+    Parameters
+    ----------
+    problem : LeastSquaresProblem
+        The residuals.
+    theta : ndarray, shape (P,)
+        Where to differentiate.
+    r : ndarray, shape (M,)
+        ``problem.residual(theta)``.
+
+    Returns
+    -------
+    ndarray, shape (M, P)
+        ``d r / d theta``, each column from a step of ``1e-7 max(1, |theta_t|)``.
+    """
     J = np.empty((r.size, theta.size))
     for t in range(theta.size):
         step = 1e-7 * max(1.0, abs(theta[t]))
@@ -86,7 +105,23 @@ def finite_difference(problem: LeastSquaresProblem, theta: FloatArray, r: FloatA
 def normal_equations(
     problem: LeastSquaresProblem, theta: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Residuals, ``J^T J`` and ``J^T r`` at ``theta`` (analytic, else finite differences)."""
+    """Residuals, ``J^T J`` and ``J^T r`` at ``theta`` (analytic, else finite differences).
+
+    Parameters
+    ----------
+    problem : LeastSquaresProblem
+        The residuals and, when it has one, their analytic linearisation.
+    theta : ndarray, shape (P,)
+        Where to linearise.
+
+    Returns
+    -------
+    r : ndarray, shape (M,)
+    H : ndarray, shape (P, P)
+        ``J^T J``.
+    g : ndarray, shape (P,)
+        ``J^T r``.
+    """
     lin = problem.linearise(theta)
     if lin is not None:
         H, g = lin.normal_equations()
@@ -106,6 +141,18 @@ def gauss_newton_gain(H: FloatArray, g: FloatArray) -> float:
     179-183). Unlike the gain of a damped step, it does not vanish far from
     a minimum because the damping is large. A pseudo-inverse at a relative cut-off of 1e-12
     of the scaled ``H`` treats directions the data do not determine as giving nothing.
+
+    Parameters
+    ----------
+    H : ndarray, shape (P, P)
+        ``J^T J``.
+    g : ndarray, shape (P,)
+        ``J^T r``.
+
+    Returns
+    -------
+    float
+        The predicted reduction of ``||r||^2`` (the residuals' units squared).
     """
     scale = np.sqrt(np.diag(H))
     scale[scale <= 1e-300] = 1.0
@@ -131,12 +178,37 @@ def levenberg_marquardt(
     step invariant to the parameters' units, held at the largest ``sqrt(diag(H))`` met so far
     (Moré, "The Levenberg-Marquardt algorithm: implementation and theory", Lecture Notes in
     Mathematics 630, 1978; MINPACK's ``lmder``): a scaling that shrinks with the curvature
-    lets the damping crawl along a curved valley (on Brown & Dennis' function it does not reach
-    the minimum in 2,000 evaluations, against 340). A step is kept only if it lowers the cost,
-    so the result is never worse than the start. Stops when the undamped Gauss-Newton step at the current point
-    predicts lowering the cost by less than ``ftol`` of it (:func:`gauss_newton_gain`), or a
-    kept step moves the scaled parameters by less than ``xtol`` of their norm. (The gain of the
-    kept, damped, step is no test: under heavy damping it is small far from a minimum.)
+    lets the damping crawl along a curved valley (without it, Brown & Dennis' function is not
+    minimised in 2,000 evaluations; ``tests/identification/test_pem_solvers.py``). A step is
+    kept only if it lowers the cost, so the result is never worse than the start.
+
+    Stops, converged, when the undamped Gauss-Newton step predicts lowering the cost by at
+    most ``ftol`` of it (:func:`gauss_newton_gain`), or a kept step moves the scaled
+    parameters by less than ``xtol`` of their norm; the gain of the kept, damped, step is no
+    test, since under heavy damping it is small far from a minimum. When no step lowers the
+    cost (the damping passes 1e16), it stops converged only if the Gauss-Newton test holds.
+
+    Parameters
+    ----------
+    problem : LeastSquaresProblem
+        The residuals and their linearisation.
+    theta0 : ndarray, shape (P,)
+        Start.
+    max_evaluations : int
+        Budget of residual evaluations (the start's included).
+    ftol : float
+        Relative predicted gain at which to stop.
+    xtol : float, default 1e-10
+        Relative scaled step at which to stop.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    StartOverflowError
+        The normal equations overflow at ``theta0``.
     """
     import scipy.linalg
 
@@ -144,13 +216,11 @@ def levenberg_marquardt(
     with np.errstate(over="ignore", invalid="ignore"):  # checked below
         r, H, g = normal_equations(problem, theta)
     if not (np.all(np.isfinite(H)) and np.all(np.isfinite(g))):
-        raise ModelError(
-            "model: the normal equations of the starting model overflow on these data (its "
-            "response grows nearly without bound over the record); start from a model that "
-            "fits them better"
-        )
+        raise StartOverflowError("theta0: the normal equations overflow at the start")
     cost = float(r @ r)
     evaluations, jacobians = 1, 1
+    if gauss_newton_gain(H, g) <= ftol * cost:  # already a minimum
+        return Outcome(theta, evaluations, jacobians, True)
     lam, nu = 1e-3, 2.0
     scale = np.zeros(theta.size)
     while evaluations < max_evaluations:
@@ -194,8 +264,9 @@ def levenberg_marquardt(
             nu = 2.0
         else:
             lam, nu = lam * nu, 2 * nu
-            if lam > 1e16 or not np.isfinite(lam):
-                return Outcome(theta, evaluations, jacobians, True)
+            if lam > 1e16 or not np.isfinite(lam):  # no step lowers the cost: is it a minimum?
+                converged = gauss_newton_gain(H, g) <= ftol * cost
+                return Outcome(theta, evaluations, jacobians, converged)
     return Outcome(theta, evaluations, jacobians, False)
 
 

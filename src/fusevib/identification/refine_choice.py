@@ -114,7 +114,7 @@ def refinement_helps(
             train_y,
             criterion=criterion,
             x0=x0,
-            stable=keep_stable(base, criterion, requested=bool(fitted.stable)),
+            stable=keep_stable(fitted.model_, criterion, requested=bool(fitted.stable)),
         ).model
     except ModelError:  # a start refinement cannot use (repeated poles, unstable predictor)
         return RefinementChoice(
