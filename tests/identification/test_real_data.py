@@ -98,8 +98,8 @@ def test_refining_a_model_that_grows_over_the_record_stops_at_its_last_finite_st
 def test_the_default_pipeline_refines_the_dryer_and_keeps_it_stable() -> None:
     # What ``fusevib identify --order auto`` runs. The held-out part says refinement helps;
     # the start is stable, so simulation-error refinement keeps every pole inside the circle
-    # (free, they left it to follow the record's slow drift), and the refined model validates
-    # better than the subspace model it started from.
+    # (free, they move out of it as it runs on, following slow drift), and the refined model
+    # validates better than the subspace model it started from.
     file, inputs, outputs, _ = RECORDS["dryer"]
     table = np.loadtxt(DATA / file)
     n_id = int(0.7 * table.shape[0])

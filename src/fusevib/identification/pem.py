@@ -114,8 +114,9 @@ def keep_stable(model: StateSpaceModel, criterion: Criterion, *, requested: bool
 
     Under the simulation criterion a start whose poles are all strictly inside the unit circle
     is refined with ``stable=True``: an unstable model's simulation diverges, so its fit to a
-    finite record is no evidence for it (on the measured dryer record, free poles left the
-    circle to follow slow drift, and lost validation fit). A start with a pole on or outside
+    finite record is no evidence for it (on the measured dryer record, given 1,000
+    evaluations, free poles from its order-12 subspace models move out to ``|z|`` = 1.001 and
+    1.013, following the record's slow drift). A start with a pole on or outside
     the circle (an integrator, an unstable plant), or the prediction criterion (whose
     predictor is stable whatever ``A``), leaves the poles free unless ``requested``. The
     test is strict (``|z| < 1``), with no margin: a pole a rounding above 1 is left free, as
