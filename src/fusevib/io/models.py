@@ -33,7 +33,7 @@ from fusevib.core.exceptions import ValidationError
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import FloatArray, as_vector
 from fusevib.io.atomic import atomic_write_bytes, atomic_write_text
-from fusevib.io.data import load_mat
+from fusevib.io.mat_file import load_mat
 from fusevib.io.text import read_text
 
 FORMAT = "fusevib.statespace/1"

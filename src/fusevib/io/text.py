@@ -9,6 +9,8 @@ size cap, :data:`MAX_TOML_BYTES`.
 from __future__ import annotations
 
 import os
+import struct
+import zlib
 from pathlib import Path
 
 from fusevib.core.exceptions import ValidationError
@@ -21,6 +23,16 @@ MAX_TOML_BYTES = 16 * 2**20
 #: Bytes of memory per byte of TOML text: tomllib makes a Python object of each value (a
 #: float is 24 bytes, its list slot 8, from as little as 2 bytes of text such as ``1,``).
 TOML_MEMORY_PER_BYTE = 32.0
+
+
+#: Peak bytes per byte of (uncompressed) NetCDF or MATLAB data: the arrays read (1), their
+#: float64 copies (1 for doubles, more for narrower types), the columns stacked and split (2).
+BINARY_MEMORY_PER_BYTE = 8.0
+#: What scipy's readers raise on a damaged file (random bytes, truncation, a bad header).
+READ_ERRORS: tuple[type[BaseException], ...] = (OSError, EOFError, ValueError, TypeError)
+READ_ERRORS += (IndexError, KeyError, AttributeError, OverflowError, MemoryError, Warning)
+READ_ERRORS += (NotImplementedError, UnboundLocalError, ZeroDivisionError, struct.error)
+READ_ERRORS += (zlib.error,)
 
 
 def size_text(n_bytes: float) -> str:
