@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from fusevib.core.propagation import propagate, propagate_outputs
+from fusevib.core.propagation import equal_length_batches, propagate, propagate_outputs
 
 from .test_recursion import _state_loop
 
@@ -40,3 +40,11 @@ def test_propagate_and_outputs_equal_the_loop_with_and_without_a_defective_block
     assert np.allclose(propagate(A, inputs @ G.T, x0), expected, rtol=0, atol=1e-10 * scale)
     y = propagate_outputs(A, inputs, G, C, x0)
     assert np.allclose(y, expected @ C.T, rtol=0, atol=1e-10 * np.abs(expected @ C.T).max())
+
+
+def test_equal_length_batches_group_by_length_in_order_and_bound_the_size() -> None:
+    lengths = [5, 3, 5, 5, 3, 7, 5]
+    records = [np.zeros((n, 2)) for n in lengths]
+    batches = list(equal_length_batches(records, 2))
+    assert batches == [[0, 2], [3, 6], [1, 4], [5]]
+    assert list(equal_length_batches([], 4)) == []

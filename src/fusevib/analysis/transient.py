@@ -30,7 +30,12 @@ import scipy.linalg
 from fusevib.analysis.modal_recursion import RECORDS_PER_PASS, ModalRecursion, block_structure
 from fusevib.core.discrete import discrete_response
 from fusevib.core.exceptions import ValidationError
-from fusevib.core.propagation import OutputPropagator, propagate, propagate_outputs
+from fusevib.core.propagation import (
+    OutputPropagator,
+    equal_length_batches,
+    propagate,
+    propagate_outputs,
+)
 from fusevib.core.signals import TimeSignals
 from fusevib.core.statespace import StateSpaceModel
 from fusevib.core.validation import (
@@ -247,17 +252,12 @@ def _run_stacked(
 ) -> list[FloatArray]:
     """Run records of equal length together, a pass of records at a time (bounded copies)."""
     out: list[FloatArray] = [np.empty(0)] * len(inputs)
-    by_length: dict[int, list[int]] = {}
-    for k, u in enumerate(inputs):
-        by_length.setdefault(u.shape[0], []).append(k)
-    for members in by_length.values():
-        for first in range(0, len(members), RECORDS_PER_PASS):
-            batch = members[first : first + RECORDS_PER_PASS]
-            stacked = kernel.run(
-                np.stack([inputs[k] for k in batch]), np.stack([starts[k] for k in batch])
-            )
-            for j, k in enumerate(batch):
-                out[k] = stacked[j]
+    for batch in equal_length_batches(inputs, RECORDS_PER_PASS):
+        stacked = kernel.run(
+            np.stack([inputs[k] for k in batch]), np.stack([starts[k] for k in batch])
+        )
+        for j, k in enumerate(batch):
+            out[k] = stacked[j]
     return out
 
 

@@ -10,6 +10,7 @@ keeping the whole state history.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,6 +105,31 @@ def propagate(A: np.ndarray, forcing: np.ndarray, x0: np.ndarray | None = None) 
     return out
 
 
+def equal_length_batches(records: Sequence[np.ndarray], size: int) -> Iterator[list[int]]:
+    """Yield the indices of ``records`` in batches of equal length (samples), ``size`` at most.
+
+    Records of one length can be stacked and run together; the batch size bounds the copy.
+
+    Parameters
+    ----------
+    records : sequence of ndarray, each (N_k, ...)
+        Time-first records.
+    size : int
+        Largest batch.
+
+    Yields
+    ------
+    list of int
+        Indices into ``records``, in their order within each length.
+    """
+    by_length: dict[int, list[int]] = {}
+    for k, record in enumerate(records):
+        by_length.setdefault(record.shape[0], []).append(k)
+    for members in by_length.values():
+        for first in range(0, len(members), size):
+            yield members[first : first + size]
+
+
 @dataclass(frozen=True, eq=False)
 class _ModalPart:
     """The modal scan of a well-conditioned (sub)system, one pole of each conjugate pair."""
@@ -194,17 +220,10 @@ class OutputPropagator:
             for k, (u, x0) in enumerate(zip(records, starts, strict=True)):
                 out[k] += linear_scan(A, u @ G.T, x0[g]) @ C.T
         if self.modal is not None:
-            by_length: dict[int, list[int]] = {}
-            for k, u in enumerate(records):
-                by_length.setdefault(u.shape[0], []).append(k)
-            for members in by_length.values():
-                for first in range(0, len(members), chunk):
-                    batch = members[first : first + chunk]
-                    parts = self.modal.apply(
-                        [records[k] for k in batch], [starts[k] for k in batch]
-                    )
-                    for k, part in zip(batch, parts, strict=True):
-                        out[k] += part
+            for batch in equal_length_batches(records, chunk):
+                parts = self.modal.apply([records[k] for k in batch], [starts[k] for k in batch])
+                for k, part in zip(batch, parts, strict=True):
+                    out[k] += part
         return out
 
 
